@@ -1,0 +1,47 @@
+import pytest
+
+from generator.spec_errors import SpecError, parse_yaml_text
+
+TEXT = """\
+camera:
+  fps: 30
+  resolution: [640, 480]
+actors:
+  - id: 1
+    action: wave_both
+  - id: 2
+    action: walk
+"""
+
+
+def test_lines_are_recorded_for_nested_keys_and_list_items():
+    doc = parse_yaml_text(TEXT, "scene.yaml")
+    assert doc.data["actors"][1]["action"] == "walk"
+    assert doc.line_of(("camera", "fps")) == 2
+    assert doc.line_of(("actors", 1, "action")) == 8
+    assert doc.line_of(("actors", 1, "action", "missing")) == 8
+
+
+def test_error_names_file_line_and_dotted_key():
+    doc = parse_yaml_text(TEXT, "scene.yaml")
+    err = doc.error(("actors", 1, "action"), "unknown action 'walkk'")
+    assert str(err) == "scene.yaml:8: key 'actors[1].action': unknown action 'walkk'"
+
+
+def test_duplicate_key_is_an_error_with_its_line():
+    with pytest.raises(SpecError) as info:
+        parse_yaml_text("a: 1\nb: 2\na: 3\n", "dup.yaml")
+    assert info.value.line == 3 and info.value.key == "a"
+
+
+def test_broken_yaml_and_empty_file_are_spec_errors():
+    with pytest.raises(SpecError) as info:
+        parse_yaml_text("a: [1, 2\nb: 3\n", "bad.yaml")
+    assert info.value.file == "bad.yaml" and info.value.line is not None
+    with pytest.raises(SpecError):
+        parse_yaml_text("", "empty.yaml")
+
+
+def test_scalars_keep_their_yaml_types():
+    doc = parse_yaml_text("a: 1\nb: 2.5\nc: yes\nd: null\ne: text\n", "t.yaml")
+    assert doc.data == {"a": 1, "b": 2.5, "c": True, "d": None, "e": "text"}
