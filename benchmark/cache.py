@@ -1,0 +1,125 @@
+"""The content-addressed cache of rendered clips.
+
+A clip lives at ``<cache>/clips/<key>/`` where ``key`` hashes its resolved spec, the
+render preset, the frame limit and the generator and Blender versions
+(``SuiteClip.key``). So re-running a suite renders only the clips whose key changed, two
+suites that share a clip share its folder, and a suite interrupted half-way resumes with
+the clips it had not finished (a folder without ``COMPLETE`` is never used). Each run
+also writes ``<cache>/suites/<name>/<suite hash>.json``, mapping the suite's clip ids to
+their folders and keys.
+"""
+from __future__ import annotations
+
+import json
+import os
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from benchmark.executors import DEFAULT_RENDERER, RenderJob, RenderResult, is_complete, run_jobs
+from benchmark.suites import Suite, SuiteClip
+
+
+class RenderError(RuntimeError):
+    """Some clips of a suite failed to render; the others are in the cache."""
+
+    def __init__(self, failures: list[RenderResult]):
+        self.failures = failures
+        lines = "\n".join(f"  {f.clip_id}: {f.error}" for f in failures)
+        super().__init__(f"{len(failures)} clip(s) failed to render:\n{lines}")
+
+
+@dataclass
+class RenderReport:
+    """What one ensure_rendered call did (for benchmarks and the command line)."""
+
+    folders: list[Path]
+    rendered: list[RenderResult] = field(default_factory=list)
+    reused: int = 0
+    seconds: float = 0.0
+
+
+def default_cache_dir() -> Path:
+    from generator.assets import cache_dir
+    return cache_dir()
+
+
+def clips_dir(cache_dir: Path | None = None) -> Path:
+    return Path(cache_dir or default_cache_dir()) / "clips"
+
+
+def expected_frames(clip: SuiteClip) -> int | None:
+    """Frames the clip will have, for the progress bar: the frame limit or the spec's count."""
+    counts = [clip.frames] if clip.frames else []
+    spec_count = _spec_frame_count(clip.spec)
+    if spec_count:
+        counts.append(spec_count)
+    return min(counts) if counts else None
+
+
+def _spec_frame_count(spec: dict) -> int | None:
+    for path in (("num_frames",), ("render", "num_frames"), ("clip", "num_frames"), ("render", "frames")):
+        value = spec
+        for part in path:
+            value = value.get(part) if isinstance(value, dict) else None
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+    return None
+
+
+def ensure_rendered(suite: Suite, executor: str = "local", workers: int = 1, preset: str | None = None,
+                    cache_dir: Path | None = None, ray_address: str | None = None,
+                    progress: bool = True, renderer: str = DEFAULT_RENDERER) -> list[Path]:
+    """Render what the cache lacks; return the suite's clip folders in suite order."""
+    return render_suite(suite, executor, workers, preset, cache_dir, ray_address, progress, renderer).folders
+
+
+def render_suite(suite: Suite, executor: str = "local", workers: int = 1, preset: str | None = None,
+                 cache_dir: Path | None = None, ray_address: str | None = None,
+                 progress: bool = True, renderer: str = DEFAULT_RENDERER) -> RenderReport:
+    """ensure_rendered, returning what was rendered and reused and how long it took."""
+    start = time.monotonic()
+    if suite.kind == "real":
+        from benchmark.real_footage import ensure_converted
+        folders = ensure_converted(suite, cache_dir)
+        return RenderReport(folders=folders, seconds=time.monotonic() - start)
+    root = clips_dir(cache_dir)
+    effective_preset = preset if preset is not None else suite.preset
+    keys = suite.clip_keys(effective_preset)
+    folders = [root / key for key in keys]
+    jobs: dict[str, RenderJob] = {}
+    for clip, key, folder in zip(suite.clips, keys, folders):
+        if key not in jobs and not is_complete(folder):
+            jobs[key] = RenderJob(key=key, clip_id=clip.id, scene=str(clip.scene), overrides=clip.overrides,
+                                  out_dir=str(folder), preset=effective_preset, frames=clip.frames,
+                                  expected_frames=expected_frames(clip), renderer=renderer)
+    results = run_jobs(list(jobs.values()), executor, workers, ray_address, progress)
+    failures = [r for r in results if not r.ok]
+    if failures:
+        raise RenderError(sorted(failures, key=lambda r: keys.index(r.key)))
+    missing = [clip.id for clip, folder in zip(suite.clips, folders) if not is_complete(folder)]
+    if missing:
+        raise RenderError([RenderResult("", cid, False, False, 0.0, 0.0, "no complete clip after rendering")
+                           for cid in missing])
+    write_manifest(suite, keys, folders, effective_preset, Path(cache_dir or default_cache_dir()))
+    rendered = [r for r in results if r.rendered]
+    return RenderReport(folders=folders, rendered=rendered, reused=len(suite.clips) - len(rendered),
+                        seconds=time.monotonic() - start)
+
+
+def write_manifest(suite: Suite, keys: list[str], folders: list[Path], preset: str | None,
+                   cache_dir: Path) -> Path:
+    """<cache>/suites/<name>/<hash>.json: which folder holds each clip of this suite."""
+    suite_hash = suite.hash_for(preset)
+    path = cache_dir / "suites" / suite.name / f"{suite_hash}.json"
+    manifest = {
+        "suite": suite.name, "suite_hash": suite_hash, "preset": preset,
+        "generator_version": suite.versions.generator, "blender_version": suite.versions.blender,
+        "clips": [{"id": clip.id, "key": key, "folder": str(folder), "tags": clip.tags}
+                  for clip, key, folder in zip(suite.clips, keys, folders)],
+    }
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + f".tmp-{os.getpid()}")
+    tmp.write_text(json.dumps(manifest, indent=1, default=str) + "\n")
+    tmp.replace(path)
+    return path

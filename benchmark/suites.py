@@ -1,0 +1,384 @@
+"""Suites: named lists of clips, written as scenes or parameter sweeps (docs/suites.md).
+
+A suite file is YAML::
+
+    name: ci-smoke
+    preset: draft                 # optional render preset for every clip
+    clips:
+      - id: wave-10m              # one clip: a scene file plus overrides
+        scene: ../field.yaml      # relative to the suite file
+        overrides: {flight: {altitude_m: 10}}
+        tags: {row: 1}            # free labels carried to the results
+      - sweep:                    # a cartesian product of axes, expanded in order
+          scene: ../field.yaml
+          id: "alt-{altitude}"    # optional template over the axis names
+          axes:
+            altitude: {key: flight.altitude_m, values: [5, 10, 20, 40]}
+
+Expansion is deterministic: entries in file order; within a sweep, the product of the
+axes in the order written, the last axis varying fastest. Each clip is resolved with
+``generator.api.resolve_scene`` (plain Python, no Blender); the clip's cache key hashes
+that resolved spec with the render preset and the generator and Blender versions, and
+the suite hash hashes the clips' ids and keys. Every error names file, line and key.
+"""
+from __future__ import annotations
+
+import hashlib
+import importlib
+import importlib.metadata
+import itertools
+import json
+import math
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+from generator.spec_errors import SpecDocument, SpecError, load_yaml
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+SUITES_DIR = REPO_ROOT / "scenes" / "suites"
+CLIP_ID_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,127}$")
+SUITE_KEYS = {"name", "description", "preset", "frames", "clips", "paper"}
+CLIP_KEYS = {"id", "scene", "overrides", "tags", "frames"}
+SWEEP_KEYS = {"scene", "id", "overrides", "tags", "axes", "frames"}
+AXIS_KEYS = {"key", "values"}
+
+Resolver = Callable[..., dict]
+
+
+@dataclass(frozen=True)
+class SuiteClip:
+    """One clip of a suite: a scene file, the overrides applied to it, and its resolved spec."""
+
+    id: str
+    scene: Path
+    overrides: dict
+    spec: dict
+    tags: dict
+    frames: int | None
+    source: str  # "file:line" of the entry that made this clip
+
+    def key(self, preset: str | None, versions: "Versions") -> str:
+        """Content address of the rendered clip: resolved spec + preset + frames + versions."""
+        return canonical_hash({
+            "spec": self.spec, "preset": preset, "frames": self.frames,
+            "generator": versions.generator, "blender": versions.blender,
+        })
+
+
+@dataclass(frozen=True)
+class Versions:
+    generator: str
+    blender: str
+
+
+@dataclass
+class Suite:
+    """A loaded suite: clips in their deterministic order and the hash that names them."""
+
+    name: str
+    path: Path
+    description: str
+    preset: str | None
+    clips: list[SuiteClip]
+    versions: Versions
+    paper: dict = field(default_factory=dict)  # the paper's numbers this suite mirrors
+    kind: str = "synthetic"
+
+    @property
+    def hash(self) -> str:
+        """The suite hash with the suite's own preset."""
+        return self.hash_for(None)
+
+    def hash_for(self, preset: str | None) -> str:
+        """The suite hash when rendered with `preset` (None: the suite's own)."""
+        return suite_hash(self.clips, preset if preset is not None else self.preset, self.versions)
+
+    def clip_keys(self, preset: str | None = None) -> list[str]:
+        effective = preset if preset is not None else self.preset
+        return [clip.key(effective, self.versions) for clip in self.clips]
+
+
+def canonical_json(value: Any) -> str:
+    """JSON with sorted keys and no whitespace; tuples as lists; NaN and infinities refused."""
+    return json.dumps(_plain(value), sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+def canonical_hash(value: Any) -> str:
+    return hashlib.sha256(canonical_json(value).encode()).hexdigest()
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if isinstance(value, Path):
+        return str(value)
+    if hasattr(value, "item") and callable(value.item):  # numpy scalars
+        return value.item()
+    if hasattr(value, "tolist") and callable(value.tolist):  # numpy arrays
+        return value.tolist()
+    if isinstance(value, float) and not math.isfinite(value):
+        raise ValueError(f"non-finite number {value!r} in a resolved spec")
+    return value
+
+
+def suite_hash(clips: list[SuiteClip], preset: str | None, versions: Versions) -> str:
+    return canonical_hash({
+        "clips": [[clip.id, clip.key(preset, versions)] for clip in clips],
+        "generator": versions.generator, "blender": versions.blender,
+    })
+
+
+def current_versions() -> Versions:
+    """The generator's and Blender's versions, read without importing bpy."""
+    generator_version = _generator_attribute("GENERATOR_VERSION") or importlib.metadata.version("wavebench")
+    blender_version = _generator_attribute("BLENDER_VERSION") or importlib.metadata.version("bpy")
+    return Versions(generator=str(generator_version), blender=str(blender_version))
+
+
+def _generator_attribute(name: str) -> str | None:
+    try:
+        api = importlib.import_module("generator.api")
+    except ImportError:
+        return None
+    value = getattr(api, name, None)
+    return value() if callable(value) else value
+
+
+def default_resolver() -> Resolver:
+    try:
+        from generator.api import resolve_scene
+    except ImportError as exc:
+        raise RuntimeError(f"generator.api.resolve_scene is not available: {exc}") from None
+    return resolve_scene
+
+
+def suite_path(name_or_path: str | Path) -> Path:
+    """A suite name resolves to scenes/suites/<name>.yaml; anything with a suffix or slash is a path."""
+    text = str(name_or_path)
+    if text.endswith((".yaml", ".yml")) or "/" in text or Path(text).exists():
+        return Path(text)
+    path = SUITES_DIR / f"{text}.yaml"
+    if not path.exists():
+        known = ", ".join(sorted(p.stem for p in SUITES_DIR.glob("*.yaml"))) or "none"
+        raise SpecError(str(path), None, "<root>", f"no suite named '{text}' (known suites: {known})")
+    return path
+
+
+def load_suite(name_or_path: str | Path, resolve: Resolver | None = None,
+               versions: Versions | None = None) -> Suite:
+    """Load, expand and resolve a suite. `resolve` defaults to generator.api.resolve_scene."""
+    path = suite_path(name_or_path)
+    doc = load_yaml(path)
+    data = doc.data
+    if isinstance(data, dict) and "real_footage" in data:
+        from benchmark.real_footage import load_real_suite
+        return load_real_suite(doc, path)
+    _check_mapping(doc, (), SUITE_KEYS)
+    name = data.get("name", path.stem)
+    if not isinstance(name, str) or not CLIP_ID_PATTERN.match(name):
+        raise doc.error(("name",), f"must be a short name of letters, digits, '.', '_' or '-', got {name!r}")
+    preset = _optional_str(doc, ("preset",))
+    default_frames = _optional_frames(doc, ("frames",))
+    entries = data.get("clips")
+    if not isinstance(entries, list) or not entries:
+        raise doc.error(("clips",), "must be a non-empty list of clips or sweeps")
+    resolve = resolve or default_resolver()
+    clips: list[SuiteClip] = []
+    seen: dict[str, str] = {}
+    for index, entry in enumerate(entries):
+        for clip in _expand_entry(doc, ("clips", index), entry, path.parent, default_frames):
+            if clip["id"] in seen:
+                raise doc.error(clip["path"], f"clip id '{clip['id']}' is used twice (first at {seen[clip['id']]})")
+            seen[clip["id"]] = clip["source"]
+            clips.append(_resolve_clip(doc, clip, resolve))
+    return Suite(name=name, path=path, description=str(data.get("description", "")), preset=preset,
+                 clips=clips, versions=versions or current_versions(), paper=data.get("paper") or {})
+
+
+def _expand_entry(doc: SpecDocument, where: tuple, entry: Any, base: Path,
+                  default_frames: int | None) -> list[dict]:
+    if not isinstance(entry, dict):
+        raise doc.error(where, "each clip must be a mapping with 'scene' (or a 'sweep' mapping)")
+    if "sweep" in entry:
+        if set(entry) != {"sweep"}:
+            raise doc.error(where, "a sweep entry has only the key 'sweep'")
+        return _expand_sweep(doc, where + ("sweep",), entry["sweep"], base, default_frames)
+    _check_mapping(doc, where, CLIP_KEYS, required={"id", "scene"})
+    clip_id = entry["id"]
+    if not isinstance(clip_id, str) or not CLIP_ID_PATTERN.match(clip_id):
+        raise doc.error(where + ("id",), f"must be letters, digits, '.', '_' or '-' (no spaces), got {clip_id!r}")
+    return [{
+        "id": clip_id, "path": where,
+        "scene": _scene_path(doc, where + ("scene",), base),
+        "overrides": _overrides(doc, where + ("overrides",), entry.get("overrides")),
+        "tags": _tags(doc, where + ("tags",), entry.get("tags")),
+        "frames": _optional_frames(doc, where + ("frames",)) or default_frames,
+        "source": f"{doc.file}:{doc.line_of(where)}",
+    }]
+
+
+def _expand_sweep(doc: SpecDocument, where: tuple, sweep: Any, base: Path,
+                  default_frames: int | None) -> list[dict]:
+    if not isinstance(sweep, dict):
+        raise doc.error(where, "a sweep must be a mapping with 'scene' and 'axes'")
+    _check_mapping(doc, where, SWEEP_KEYS, required={"scene", "axes"})
+    scene = _scene_path(doc, where + ("scene",), base)
+    common = _overrides(doc, where + ("overrides",), sweep.get("overrides"))
+    tags = _tags(doc, where + ("tags",), sweep.get("tags"))
+    frames = _optional_frames(doc, where + ("frames",)) or default_frames
+    axes = _axes(doc, where + ("axes",), sweep["axes"])
+    template = sweep.get("id") or scene.stem + "".join(f"-{name}{{{name}}}" for name in axes)
+    if not isinstance(template, str):
+        raise doc.error(where + ("id",), "must be a text template such as 'alt-{altitude}'")
+    clips = []
+    names = list(axes)
+    for values in itertools.product(*(axes[name][1] for name in names)):
+        point = dict(zip(names, values))
+        try:
+            clip_id = template.format(**{n: _id_text(v) for n, v in point.items()})
+        except (KeyError, IndexError, ValueError) as exc:
+            raise doc.error(where + ("id",), f"template {template!r} names an unknown axis or is malformed ({exc})") from None
+        if not CLIP_ID_PATTERN.match(clip_id):
+            raise doc.error(where + ("id",), f"expands to {clip_id!r}, which is not a valid clip id")
+        overrides = json.loads(json.dumps(common))
+        for name, value in point.items():
+            _set_dotted(overrides, axes[name][0], value)
+        clips.append({
+            "id": clip_id, "path": where, "scene": scene, "overrides": overrides,
+            "tags": {**tags, **point}, "frames": frames,
+            "source": f"{doc.file}:{doc.line_of(where)}",
+        })
+    return clips
+
+
+def _axes(doc: SpecDocument, where: tuple, axes: Any) -> dict[str, tuple[str, list]]:
+    """{axis name: (dotted scene key, values)} in the order written."""
+    if not isinstance(axes, dict) or not axes:
+        raise doc.error(where, "must be a mapping of axis name -> {key: scene.key, values: [...]}")
+    out = {}
+    for name, axis in axes.items():
+        here = where + (name,)
+        if not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", name):
+            raise doc.error(here, "axis names are identifiers (letters, digits, '_')")
+        if not isinstance(axis, dict):
+            raise doc.error(here, "must be a mapping with 'key' and 'values'")
+        _check_mapping(doc, here, AXIS_KEYS, required=AXIS_KEYS)
+        key, values = axis["key"], axis["values"]
+        if not isinstance(key, str) or not key:
+            raise doc.error(here + ("key",), "must be a dotted scene key such as 'flight.altitude_m'")
+        _split_dotted(doc, here + ("key",), key)
+        if not isinstance(values, list) or not values:
+            raise doc.error(here + ("values",), "must be a non-empty list")
+        if len({canonical_json(v) for v in values}) != len(values):
+            raise doc.error(here + ("values",), "lists a value twice")
+        out[name] = (key, values)
+    return out
+
+
+def _id_text(value: Any) -> str:
+    if isinstance(value, float) and value.is_integer():
+        return str(int(value))
+    if isinstance(value, (dict, list)):
+        return canonical_hash(value)[:8]
+    return str(value)
+
+
+def _split_dotted(doc: SpecDocument, where: tuple, key: str) -> list[str]:
+    parts = key.split(".")
+    if any(not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", part) for part in parts):
+        raise doc.error(where, f"{key!r} is not a dotted key of names (such as 'flight.altitude_m')")
+    return parts
+
+
+def _set_dotted(target: dict, key: str, value: Any) -> None:
+    *parents, last = key.split(".")
+    for part in parents:
+        target = target.setdefault(part, {})
+    target[last] = value
+
+
+def _overrides(doc: SpecDocument, where: tuple, value: Any) -> dict:
+    """Nested overrides; a key with dots ('flight.altitude_m: 10') is the same as nesting."""
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise doc.error(where, "must be a mapping of scene keys to values")
+    out: dict = {}
+    for key, item in value.items():
+        parts = _split_dotted(doc, where + (key,), key)
+        nested = _overrides(doc, where + (key,), item) if isinstance(item, dict) else item
+        target = out
+        for part in parts[:-1]:
+            target = target.setdefault(part, {})
+        if isinstance(nested, dict) and isinstance(target.get(parts[-1]), dict):
+            target[parts[-1]].update(nested)
+        else:
+            target[parts[-1]] = nested
+    return out
+
+
+def _tags(doc: SpecDocument, where: tuple, value: Any) -> dict:
+    if value is None:
+        return {}
+    if not isinstance(value, dict):
+        raise doc.error(where, "must be a mapping of label -> value")
+    return dict(value)
+
+
+def _scene_path(doc: SpecDocument, where: tuple, base: Path) -> Path:
+    value = doc_value(doc, where)
+    if not isinstance(value, str) or not value:
+        raise doc.error(where, "must be the path of a scene YAML, relative to the suite file")
+    path = (base / value).resolve()
+    if not path.is_file():
+        raise doc.error(where, f"scene file not found: {value} (looked at {path})")
+    return path
+
+
+def doc_value(doc: SpecDocument, where: tuple) -> Any:
+    value = doc.data
+    for part in where:
+        value = value[part]
+    return value
+
+
+def _optional_str(doc: SpecDocument, where: tuple) -> str | None:
+    value = doc.data.get(where[-1]) if len(where) == 1 else doc_value(doc, where)
+    if value is not None and not isinstance(value, str):
+        raise doc.error(where, f"must be a name, got {value!r}")
+    return value
+
+
+def _optional_frames(doc: SpecDocument, where: tuple) -> int | None:
+    parent = doc_value(doc, where[:-1])
+    value = parent.get(where[-1]) if isinstance(parent, dict) else None
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise doc.error(where, f"must be a whole number of frames >= 1, got {value!r}")
+    return value
+
+
+def _check_mapping(doc: SpecDocument, where: tuple, allowed: set, required: set = frozenset()) -> None:
+    value = doc_value(doc, where)
+    if not isinstance(value, dict):
+        raise doc.error(where, "must be a mapping")
+    for key in value:
+        if key not in allowed:
+            raise doc.error(where + (key,), f"unknown key (known: {', '.join(sorted(allowed))})")
+    for key in sorted(required):
+        if key not in value:
+            raise doc.error(where, f"missing key '{key}'")
+
+
+def _resolve_clip(doc: SpecDocument, clip: dict, resolve: Resolver) -> SuiteClip:
+    try:
+        spec = resolve(clip["scene"], clip["overrides"] or None)
+    except SpecError as exc:
+        raise doc.error(clip["path"], f"clip '{clip['id']}': {exc}") from None
+    return SuiteClip(id=clip["id"], scene=clip["scene"], overrides=clip["overrides"], spec=spec,
+                     tags=clip["tags"], frames=clip["frames"], source=clip["source"])

@@ -1,0 +1,112 @@
+"""The render cache and the local executor, driven by the stand-in renderer
+(test_suites_standin.py); the real Blender renders are in test_executors_real.py."""
+from __future__ import annotations
+
+import json
+import textwrap
+
+import pytest
+import test_suites_standin as standin
+
+from benchmark.cache import RenderError, ensure_rendered, render_suite
+from benchmark.executors import install_archive, _tar_folder
+from benchmark.suites import Versions, load_suite
+
+VERSIONS = Versions(generator="0.1.0", blender="5.0.1")
+STANDIN = "test_suites_standin:render_scene"
+
+
+@pytest.fixture
+def suite_file(tmp_path):
+    log = tmp_path / "renders.log"
+    (tmp_path / "scenes").mkdir()
+    (tmp_path / "scenes" / "tiny.yaml").write_text(f"name: tiny\nnum_frames: 3\nrender_log: {log}\n")
+    path = tmp_path / "scenes" / "suites" / "four.yaml"
+    path.parent.mkdir()
+    path.write_text(textwrap.dedent("""\
+        name: four
+        preset: draft
+        clips:
+          - sweep:
+              scene: ../tiny.yaml
+              id: "b{brightness}"
+              axes:
+                brightness: {key: brightness, values: [10, 20, 30, 40]}
+    """))
+    return path, log
+
+
+def load(path):
+    return load_suite(path, resolve=standin.resolve_scene, versions=VERSIONS)
+
+
+def render(suite, cache, workers=1, **kw):
+    return render_suite(suite, workers=workers, cache_dir=cache, progress=False, renderer=STANDIN, **kw)
+
+
+def test_second_run_renders_nothing_and_a_change_renders_only_that_clip(suite_file, tmp_path):
+    path, log = suite_file
+    cache = tmp_path / "cache"
+    first = render(load(path), cache, workers=2)
+    assert sorted(standin.rendered_names(log)) == ["tiny draft"] * 4
+    assert len(first.rendered) == 4 and first.reused == 0
+    assert all((f / "COMPLETE").is_file() for f in first.folders)
+    firsts = [json.loads((f / "annotations.json").read_text())["frames"][0] for f in first.folders]
+    assert len(firsts) == 4
+
+    again = render(load(path), cache)
+    assert again.rendered == [] and again.reused == 4 and again.folders == first.folders
+    assert len(standin.rendered_names(log)) == 4
+
+    path.write_text(path.read_text().replace("40]", "41]"))
+    changed = render(load(path), cache)
+    assert [r.clip_id for r in changed.rendered] == ["b41"]
+    assert changed.folders[:3] == first.folders[:3] and changed.folders[3] != first.folders[3]
+
+
+def test_folders_come_back_in_suite_order_and_a_manifest_names_them(suite_file, tmp_path):
+    path, _ = suite_file
+    suite = load(path)
+    folders = ensure_rendered(suite, workers=2, cache_dir=tmp_path / "c", progress=False, renderer=STANDIN)
+    assert folders == [tmp_path / "c" / "clips" / key for key in suite.clip_keys()]
+    manifest = json.loads((tmp_path / "c" / "suites" / "four" / f"{suite.hash}.json").read_text())
+    assert [c["id"] for c in manifest["clips"]] == ["b10", "b20", "b30", "b40"]
+    assert manifest["clips"][2]["folder"] == str(folders[2])
+
+
+def test_a_failed_clip_is_reported_and_the_rerun_resumes_with_it_alone(suite_file, tmp_path):
+    path, log = suite_file
+    cache = tmp_path / "cache"
+    scene = path.parent.parent / "tiny.yaml"
+    scene.write_text(scene.read_text() + "fail: false\n")
+    path.write_text(path.read_text() + "  - {id: broken, scene: ../tiny.yaml, overrides: {fail: true}}\n")
+    with pytest.raises(RenderError) as info:
+        render(load(path), cache, workers=2)
+    assert [f.clip_id for f in info.value.failures] == ["broken"]
+    assert "stand-in asked to fail" in str(info.value)
+    assert len(standin.rendered_names(log)) == 4
+    path.write_text(path.read_text().replace("fail: true", "fail: false, brightness: 99"))
+    resumed = render(load(path), cache)
+    assert [r.clip_id for r in resumed.rendered] == ["broken"]
+
+
+def test_an_interrupted_clip_is_never_used_and_is_rendered_again(suite_file, tmp_path):
+    path, log = suite_file
+    cache = tmp_path / "cache"
+    suite = load(path)
+    folders = render(suite, cache).folders
+    (folders[1] / "COMPLETE").unlink()  # as if the renderer died before its last step
+    stale = folders[2].with_name(folders[2].name + ".partial")
+    stale.mkdir()  # a leftover .partial beside a complete clip is harmless
+    resumed = render(suite, cache)
+    assert [r.clip_id for r in resumed.rendered] == ["b20"]
+    assert (folders[1] / "COMPLETE").is_file()
+
+
+def test_a_clip_archive_installs_atomically_into_the_cache(suite_file, tmp_path):
+    path, _ = suite_file
+    folder = render(load(path), tmp_path / "a").folders[0]
+    target = tmp_path / "b" / "clips" / folder.name
+    install_archive(_tar_folder(folder), target)
+    assert (target / "COMPLETE").read_text() == (folder / "COMPLETE").read_text()
+    assert sorted(p.name for p in target.parent.iterdir()) == [folder.name, folder.name + ".lock"]

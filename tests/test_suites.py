@@ -1,0 +1,122 @@
+"""Suite format: deterministic expansion, hashes, and errors that name file, line and key."""
+from __future__ import annotations
+
+import textwrap
+
+import pytest
+import test_suites_standin as standin
+
+from benchmark.suites import Versions, load_suite
+from generator.spec_errors import SpecError
+
+VERSIONS = Versions(generator="0.1.0", blender="5.0.1")
+
+
+def write(path, text):
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(textwrap.dedent(text))
+    return path
+
+
+@pytest.fixture
+def scenes(tmp_path):
+    write(tmp_path / "field.yaml", """\
+        name: field
+        num_frames: 4
+        altitude_m: 10
+        light: {sun_elevation_deg: 40}
+    """)
+    return tmp_path
+
+
+def load(path, versions=VERSIONS):
+    return load_suite(path, resolve=standin.resolve_scene, versions=versions)
+
+
+SWEEP = """\
+    name: sweep-test
+    clips:
+      - id: single
+        scene: ../field.yaml
+        overrides: {altitude_m: 7}
+      - sweep:
+          scene: ../field.yaml
+          id: "alt{altitude}-sun{sun}"
+          axes:
+            altitude: {key: altitude_m, values: [5, 20.0]}
+            sun: {key: light.sun_elevation_deg, values: [10, 60]}
+"""
+
+
+def test_sweep_expands_in_order_with_last_axis_fastest(scenes):
+    suite = load(write(scenes / "suites" / "s.yaml", SWEEP))
+    assert [c.id for c in suite.clips] == ["single", "alt5-sun10", "alt5-sun60", "alt20-sun10", "alt20-sun60"]
+    assert suite.clips[0].spec["altitude_m"] == 7
+    last = suite.clips[-1]
+    assert last.spec["altitude_m"] == 20.0 and last.spec["light"]["sun_elevation_deg"] == 60
+    assert last.tags == {"altitude": 20.0, "sun": 60}
+    assert last.overrides == {"altitude_m": 20.0, "light": {"sun_elevation_deg": 60}}
+
+
+def test_hash_is_stable_and_moves_with_specs_and_versions(scenes):
+    path = write(scenes / "suites" / "s.yaml", SWEEP)
+    first, again = load(path), load(path)
+    assert first.hash == again.hash and len(first.hash) == 64
+    assert first.clip_keys() == again.clip_keys()
+    assert load(path, Versions("0.1.0", "5.0.2")).hash != first.hash
+    assert load(path, Versions("0.2.0", "5.0.1")).hash != first.hash
+    assert first.hash_for("final") != first.hash
+    write(scenes / "field.yaml", "name: field\nnum_frames: 4\naltitude_m: 10\nlight: {sun_elevation_deg: 41}\n")
+    changed = load(path)
+    assert changed.hash != first.hash
+    assert changed.clip_keys()[0] != first.clip_keys()[0]  # 'single' takes the scene's sun
+    assert changed.clip_keys()[2] == first.clip_keys()[2]  # 'alt5-sun60' overrides it
+
+
+def test_dotted_override_keys_equal_nesting(scenes):
+    a = load(write(scenes / "suites" / "a.yaml", """\
+        clips:
+          - {id: x, scene: ../field.yaml, overrides: {light.sun_elevation_deg: 5}}
+    """))
+    b = load(write(scenes / "suites" / "b.yaml", """\
+        clips:
+          - {id: x, scene: ../field.yaml, overrides: {light: {sun_elevation_deg: 5}}}
+    """))
+    assert a.name == "a" and a.clip_keys() == b.clip_keys()
+
+
+@pytest.mark.parametrize("text, line, key, words", [
+    ("clips:\n  - id: a\n    scene: ../nope.yaml\n", 3, "clips[0].scene", "scene file not found"),
+    ("clips:\n  - id: a\n    scene: ../field.yaml\n  - id: a\n    scene: ../field.yaml\n", 4, "clips[1]",
+     "used twice"),
+    ("clips:\n  - id: a b\n    scene: ../field.yaml\n", 2, "clips[0].id", "no spaces"),
+    ("clips:\n  - id: a\n    scene: ../field.yaml\n    overide: {}\n", 4, "clips[0].overide", "unknown key"),
+    ("clips:\n  - sweep:\n      scene: ../field.yaml\n      axes:\n        alt: {key: altitude_m, values: []}\n",
+     5, "clips[0].sweep.axes.alt.values", "non-empty"),
+    ("clips:\n  - sweep:\n      scene: ../field.yaml\n      id: 'x{alt}'\n      axes:\n"
+     "        a: {key: altitude_m, values: [1]}\n", 4, "clips[0].sweep.id", "unknown axis"),
+    ("clips:\n  - id: a\n    scene: ../field.yaml\n    frames: 0\n", 4, "clips[0].frames", ">= 1"),
+    ("name: x\n", 1, "clips", "non-empty list"),
+])
+def test_errors_name_file_line_and_key(scenes, text, line, key, words):
+    path = write(scenes / "suites" / "bad.yaml", text)
+    with pytest.raises(SpecError) as info:
+        load(path)
+    assert info.value.file == str(path)
+    assert (info.value.line, info.value.key) == (line, key)
+    assert words in info.value.message
+
+
+def test_a_resolver_error_is_reported_at_the_suite_entry(scenes):
+    def strict(scene, overrides=None):
+        raise SpecError(str(scene), 3, "altitude_m", "must be between 5 and 40")
+    path = write(scenes / "suites" / "s.yaml", "clips:\n  - id: a\n    scene: ../field.yaml\n")
+    with pytest.raises(SpecError) as info:
+        load_suite(path, resolve=strict, versions=VERSIONS)
+    assert info.value.line == 2 and "field.yaml:3" in info.value.message
+
+
+def test_unknown_suite_name_lists_the_known_ones():
+    with pytest.raises(SpecError) as info:
+        load_suite("no-such-suite", resolve=standin.resolve_scene, versions=VERSIONS)
+    assert "no suite named 'no-such-suite'" in str(info.value) and "known suites" in str(info.value)
