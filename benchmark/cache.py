@@ -49,21 +49,10 @@ def clips_dir(cache_dir: Path | None = None) -> Path:
 
 
 def expected_frames(clip: SuiteClip) -> int | None:
-    """Frames the clip will have, for the progress bar: the frame limit or the spec's count."""
-    counts = [clip.frames] if clip.frames else []
-    spec_count = _spec_frame_count(clip.spec)
-    if spec_count:
-        counts.append(spec_count)
-    return min(counts) if counts else None
-
-
-def _spec_frame_count(spec: dict) -> int | None:
-    for path in (("num_frames",), ("render", "num_frames"), ("clip", "num_frames"), ("render", "frames")):
-        value = spec
-        for part in path:
-            value = value.get(part) if isinstance(value, dict) else None
-        if isinstance(value, int) and not isinstance(value, bool):
-            return value
+    """Frames the clip will have, for the progress bar: the resolved spec's [first, end) range."""
+    frames = clip.spec.get("frames")
+    if isinstance(frames, list) and len(frames) == 2 and all(isinstance(v, int) for v in frames):
+        return frames[1] - frames[0]
     return None
 
 
@@ -91,7 +80,7 @@ def render_suite(suite: Suite, executor: str = "local", workers: int = 1, preset
     for clip, key, folder in zip(suite.clips, keys, folders):
         if key not in jobs and not is_complete(folder):
             jobs[key] = RenderJob(key=key, clip_id=clip.id, scene=str(clip.scene), overrides=clip.overrides,
-                                  out_dir=str(folder), preset=effective_preset, frames=clip.frames,
+                                  out_dir=str(folder), preset=effective_preset,
                                   expected_frames=expected_frames(clip), renderer=renderer)
     results = run_jobs(list(jobs.values()), executor, workers, ray_address, progress)
     failures = [r for r in results if not r.ok]

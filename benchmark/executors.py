@@ -52,7 +52,6 @@ class RenderJob:
     overrides: dict
     out_dir: str
     preset: str | None
-    frames: int | None
     expected_frames: int | None
     renderer: str = DEFAULT_RENDERER
 
@@ -105,8 +104,7 @@ def render_job(job: RenderJob) -> RenderResult:
                 return RenderResult(job.key, job.clip_id, True, False, time.monotonic() - start, 0.0)
             _remove_leftovers(out_dir)
             render = load_renderer(job.renderer)
-            written = Path(render(job.scene, out_dir, preset=job.preset, frames=job.frames,
-                                  overrides=job.overrides or None))
+            written = Path(render(job.scene, out_dir, preset=job.preset, overrides=job.overrides or None))
             if written.resolve() != out_dir.resolve() or not is_complete(out_dir):
                 raise RuntimeError(f"the renderer returned {written} without a complete clip at {out_dir}")
     except Exception as exc:  # one clip's failure is reported, never the run's end

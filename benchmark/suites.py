@@ -39,9 +39,9 @@ from generator.spec_errors import SpecDocument, SpecError, load_yaml
 REPO_ROOT = Path(__file__).resolve().parent.parent
 SUITES_DIR = REPO_ROOT / "scenes" / "suites"
 CLIP_ID_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,127}$")
-SUITE_KEYS = {"name", "description", "preset", "frames", "clips", "paper"}
-CLIP_KEYS = {"id", "scene", "overrides", "tags", "frames"}
-SWEEP_KEYS = {"scene", "id", "overrides", "tags", "axes", "frames"}
+SUITE_KEYS = {"name", "description", "preset", "clips", "paper"}
+CLIP_KEYS = {"id", "scene", "overrides", "tags"}
+SWEEP_KEYS = {"scene", "id", "overrides", "tags", "axes"}
 AXIS_KEYS = {"key", "values"}
 
 Resolver = Callable[..., dict]
@@ -56,13 +56,12 @@ class SuiteClip:
     overrides: dict
     spec: dict
     tags: dict
-    frames: int | None
     source: str  # "file:line" of the entry that made this clip
 
     def key(self, preset: str | None, versions: "Versions") -> str:
-        """Content address of the rendered clip: resolved spec + preset + frames + versions."""
+        """Content address of the rendered clip: resolved spec + preset + versions."""
         return canonical_hash({
-            "spec": self.spec, "preset": preset, "frames": self.frames,
+            "spec": self.spec, "preset": preset,
             "generator": versions.generator, "blender": versions.blender,
         })
 
@@ -182,7 +181,6 @@ def load_suite(name_or_path: str | Path, resolve: Resolver | None = None,
     if not isinstance(name, str) or not CLIP_ID_PATTERN.match(name):
         raise doc.error(("name",), f"must be a short name of letters, digits, '.', '_' or '-', got {name!r}")
     preset = _optional_str(doc, ("preset",))
-    default_frames = _optional_frames(doc, ("frames",))
     entries = data.get("clips")
     if not isinstance(entries, list) or not entries:
         raise doc.error(("clips",), "must be a non-empty list of clips or sweeps")
@@ -190,7 +188,7 @@ def load_suite(name_or_path: str | Path, resolve: Resolver | None = None,
     clips: list[SuiteClip] = []
     seen: dict[str, str] = {}
     for index, entry in enumerate(entries):
-        for clip in _expand_entry(doc, ("clips", index), entry, path.parent, default_frames):
+        for clip in _expand_entry(doc, ("clips", index), entry, path.parent):
             if clip["id"] in seen:
                 raise doc.error(clip["path"], f"clip id '{clip['id']}' is used twice (first at {seen[clip['id']]})")
             seen[clip["id"]] = clip["source"]
@@ -199,14 +197,13 @@ def load_suite(name_or_path: str | Path, resolve: Resolver | None = None,
                  clips=clips, versions=versions or current_versions(), paper=data.get("paper") or {})
 
 
-def _expand_entry(doc: SpecDocument, where: tuple, entry: Any, base: Path,
-                  default_frames: int | None) -> list[dict]:
+def _expand_entry(doc: SpecDocument, where: tuple, entry: Any, base: Path) -> list[dict]:
     if not isinstance(entry, dict):
         raise doc.error(where, "each clip must be a mapping with 'scene' (or a 'sweep' mapping)")
     if "sweep" in entry:
         if set(entry) != {"sweep"}:
             raise doc.error(where, "a sweep entry has only the key 'sweep'")
-        return _expand_sweep(doc, where + ("sweep",), entry["sweep"], base, default_frames)
+        return _expand_sweep(doc, where + ("sweep",), entry["sweep"], base)
     _check_mapping(doc, where, CLIP_KEYS, required={"id", "scene"})
     clip_id = entry["id"]
     if not isinstance(clip_id, str) or not CLIP_ID_PATTERN.match(clip_id):
@@ -216,30 +213,28 @@ def _expand_entry(doc: SpecDocument, where: tuple, entry: Any, base: Path,
         "scene": _scene_path(doc, where + ("scene",), base),
         "overrides": _overrides(doc, where + ("overrides",), entry.get("overrides")),
         "tags": _tags(doc, where + ("tags",), entry.get("tags")),
-        "frames": _optional_frames(doc, where + ("frames",)) or default_frames,
         "source": f"{doc.file}:{doc.line_of(where)}",
     }]
 
 
-def _expand_sweep(doc: SpecDocument, where: tuple, sweep: Any, base: Path,
-                  default_frames: int | None) -> list[dict]:
+def _expand_sweep(doc: SpecDocument, where: tuple, sweep: Any, base: Path) -> list[dict]:
     if not isinstance(sweep, dict):
         raise doc.error(where, "a sweep must be a mapping with 'scene' and 'axes'")
     _check_mapping(doc, where, SWEEP_KEYS, required={"scene", "axes"})
     scene = _scene_path(doc, where + ("scene",), base)
     common = _overrides(doc, where + ("overrides",), sweep.get("overrides"))
     tags = _tags(doc, where + ("tags",), sweep.get("tags"))
-    frames = _optional_frames(doc, where + ("frames",)) or default_frames
     axes = _axes(doc, where + ("axes",), sweep["axes"])
     template = sweep.get("id") or scene.stem + "".join(f"-{name}{{{name}}}" for name in axes)
     if not isinstance(template, str):
         raise doc.error(where + ("id",), "must be a text template such as 'alt-{altitude}'")
     clips = []
     names = list(axes)
-    for values in itertools.product(*(axes[name][1] for name in names)):
-        point = dict(zip(names, values))
+    for labelled in itertools.product(*(axes[name][1] for name in names)):
+        labels = {name: label for name, (label, _) in zip(names, labelled)}
+        point = {name: value for name, (_, value) in zip(names, labelled)}
         try:
-            clip_id = template.format(**{n: _id_text(v) for n, v in point.items()})
+            clip_id = template.format(**{name: _id_text(label) for name, label in labels.items()})
         except (KeyError, IndexError, ValueError) as exc:
             raise doc.error(where + ("id",), f"template {template!r} names an unknown axis or is malformed ({exc})") from None
         if not CLIP_ID_PATTERN.match(clip_id):
@@ -249,14 +244,17 @@ def _expand_sweep(doc: SpecDocument, where: tuple, sweep: Any, base: Path,
             _set_dotted(overrides, axes[name][0], value)
         clips.append({
             "id": clip_id, "path": where, "scene": scene, "overrides": overrides,
-            "tags": {**tags, **point}, "frames": frames,
+            "tags": {**tags, **labels},
             "source": f"{doc.file}:{doc.line_of(where)}",
         })
     return clips
 
 
 def _axes(doc: SpecDocument, where: tuple, axes: Any) -> dict[str, tuple[str, list]]:
-    """{axis name: (dotted scene key, values)} in the order written."""
+    """{axis name: (dotted scene key, [(label, value), ...])} in the order written.
+
+    `values` is a list (each value labels itself) or a mapping label -> value, for values
+    such as lists of actors that need a short name in clip ids and tags."""
     if not isinstance(axes, dict) or not axes:
         raise doc.error(where, "must be a mapping of axis name -> {key: scene.key, values: [...]}")
     out = {}
@@ -271,11 +269,15 @@ def _axes(doc: SpecDocument, where: tuple, axes: Any) -> dict[str, tuple[str, li
         if not isinstance(key, str) or not key:
             raise doc.error(here + ("key",), "must be a dotted scene key such as 'flight.altitude_m'")
         _split_dotted(doc, here + ("key",), key)
-        if not isinstance(values, list) or not values:
-            raise doc.error(here + ("values",), "must be a non-empty list")
-        if len({canonical_json(v) for v in values}) != len(values):
+        if isinstance(values, dict) and values:
+            labelled = [(str(label), value) for label, value in values.items()]
+        elif isinstance(values, list) and values:
+            labelled = [(value, value) for value in values]
+        else:
+            raise doc.error(here + ("values",), "must be a non-empty list, or a mapping label -> value")
+        if len({canonical_json(v) for _, v in labelled}) != len(labelled):
             raise doc.error(here + ("values",), "lists a value twice")
-        out[name] = (key, values)
+        out[name] = (key, labelled)
     return out
 
 
@@ -283,7 +285,7 @@ def _id_text(value: Any) -> str:
     if isinstance(value, float) and value.is_integer():
         return str(int(value))
     if isinstance(value, (dict, list)):
-        return canonical_hash(value)[:8]
+        return canonical_hash(value)[:8]  # give such values labels: values: {label: value}
     return str(value)
 
 
@@ -353,16 +355,6 @@ def _optional_str(doc: SpecDocument, where: tuple) -> str | None:
     return value
 
 
-def _optional_frames(doc: SpecDocument, where: tuple) -> int | None:
-    parent = doc_value(doc, where[:-1])
-    value = parent.get(where[-1]) if isinstance(parent, dict) else None
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
-        raise doc.error(where, f"must be a whole number of frames >= 1, got {value!r}")
-    return value
-
-
 def _check_mapping(doc: SpecDocument, where: tuple, allowed: set, required: set = frozenset()) -> None:
     value = doc_value(doc, where)
     if not isinstance(value, dict):
@@ -376,9 +368,10 @@ def _check_mapping(doc: SpecDocument, where: tuple, allowed: set, required: set 
 
 
 def _resolve_clip(doc: SpecDocument, clip: dict, resolve: Resolver) -> SuiteClip:
+    overrides = {"clip_id": clip["id"], **clip["overrides"]}
     try:
-        spec = resolve(clip["scene"], clip["overrides"] or None)
+        spec = resolve(clip["scene"], overrides)
     except SpecError as exc:
         raise doc.error(clip["path"], f"clip '{clip['id']}': {exc}") from None
-    return SuiteClip(id=clip["id"], scene=clip["scene"], overrides=clip["overrides"], spec=spec,
-                     tags=clip["tags"], frames=clip["frames"], source=clip["source"])
+    return SuiteClip(id=clip["id"], scene=clip["scene"], overrides=overrides, spec=spec,
+                     tags=clip["tags"], source=clip["source"])

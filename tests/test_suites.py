@@ -55,7 +55,8 @@ def test_sweep_expands_in_order_with_last_axis_fastest(scenes):
     last = suite.clips[-1]
     assert last.spec["altitude_m"] == 20.0 and last.spec["light"]["sun_elevation_deg"] == 60
     assert last.tags == {"altitude": 20.0, "sun": 60}
-    assert last.overrides == {"altitude_m": 20.0, "light": {"sun_elevation_deg": 60}}
+    assert last.overrides == {"clip_id": "alt20-sun60", "altitude_m": 20.0, "light": {"sun_elevation_deg": 60}}
+    assert last.spec["clip_id"] == "alt20-sun60"
 
 
 def test_hash_is_stable_and_moves_with_specs_and_versions(scenes):
@@ -71,6 +72,23 @@ def test_hash_is_stable_and_moves_with_specs_and_versions(scenes):
     assert changed.hash != first.hash
     assert changed.clip_keys()[0] != first.clip_keys()[0]  # 'single' takes the scene's sun
     assert changed.clip_keys()[2] == first.clip_keys()[2]  # 'alt5-sun60' overrides it
+
+
+def test_labelled_axis_values_name_clips_and_tags(scenes):
+    suite = load(write(scenes / "suites" / "mix.yaml", """\
+        clips:
+          - sweep:
+              scene: ../field.yaml
+              id: "mix-{people}"
+              axes:
+                people:
+                  key: actors
+                  values:
+                    alone: [{action: wave_both}]
+                    walker: [{action: wave_both}, {action: walk}]
+    """))
+    assert [c.id for c in suite.clips] == ["mix-alone", "mix-walker"]
+    assert suite.clips[1].tags == {"people": "walker"} and len(suite.clips[1].spec["actors"]) == 2
 
 
 def test_dotted_override_keys_equal_nesting(scenes):
@@ -95,7 +113,7 @@ def test_dotted_override_keys_equal_nesting(scenes):
      5, "clips[0].sweep.axes.alt.values", "non-empty"),
     ("clips:\n  - sweep:\n      scene: ../field.yaml\n      id: 'x{alt}'\n      axes:\n"
      "        a: {key: altitude_m, values: [1]}\n", 4, "clips[0].sweep.id", "unknown axis"),
-    ("clips:\n  - id: a\n    scene: ../field.yaml\n    frames: 0\n", 4, "clips[0].frames", ">= 1"),
+    ("clips:\n  - id: a\n    scene: ../field.yaml\n    frames: 3\n", 4, "clips[0].frames", "unknown key"),
     ("name: x\n", 1, "clips", "non-empty list"),
 ])
 def test_errors_name_file_line_and_key(scenes, text, line, key, words):

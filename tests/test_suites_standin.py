@@ -18,6 +18,7 @@ import yaml
 def resolve_scene(scene_path, overrides=None) -> dict:
     spec = yaml.safe_load(Path(scene_path).read_text())
     _merge(spec, overrides or {})
+    spec["frames"] = [0, spec["num_frames"]]
     return spec
 
 
@@ -29,14 +30,14 @@ def _merge(target: dict, overrides: dict) -> None:
             target[key] = value
 
 
-def render_scene(scene_path, out_dir, preset=None, frames=None, overrides=None) -> Path:
+def render_scene(scene_path, out_dir, preset=None, overrides=None) -> Path:
     spec = resolve_scene(scene_path, overrides)
     if spec.get("fail"):
         raise RuntimeError(f"stand-in asked to fail for {spec.get('name')}")
     out_dir = Path(out_dir)
     partial = out_dir.with_name(out_dir.name + ".partial")
     (partial / "frames").mkdir(parents=True)
-    count = min(frames or spec["num_frames"], spec["num_frames"])
+    count = spec["num_frames"]
     value = int(spec.get("brightness", 100))
     for index in range(count):
         image = np.full((12, 16, 3), (value + index) % 256, np.uint8)
