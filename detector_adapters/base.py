@@ -1,8 +1,13 @@
 """The adapter contract: how the harness starts a detector on one clip (docs/adapter-protocol.md)."""
 from __future__ import annotations
 
+import sys
 from abc import ABC, abstractmethod
 from pathlib import Path
+from typing import TYPE_CHECKING, Iterator
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 class Adapter(ABC):
@@ -17,6 +22,7 @@ class Adapter(ABC):
     version: str = "0"
     uses_ground_truth: bool = False  # True only for the oracle (the scorer's upper bound)
     description: str = ""
+    timeout_s: float | None = None  # per-clip wall-clock limit; None: the harness default
 
     def prepare(self) -> None:
         """Get ready to run clips; default: nothing to do."""
@@ -24,3 +30,35 @@ class Adapter(ABC):
     @abstractmethod
     def command(self, frames_dir: Path, fps: float) -> list[str]:
         """The argv that writes one JSON line per frame of `frames_dir` to stdout."""
+
+
+class FrameAdapter(Adapter):
+    """A detector written in Python, run in its own process by `detector_adapters.run`.
+
+    Subclasses implement `detect_clip`, a generator of one output record per frame
+    (docs/adapter-protocol.md); the harness sees only the process and its stdout.
+    """
+
+    def command(self, frames_dir: Path, fps: float) -> list[str]:
+        return [sys.executable, "-m", "detector_adapters.run", self.name,
+                "--frames", str(frames_dir), "--fps", repr(float(fps))]
+
+    @abstractmethod
+    def detect_clip(self, frames_dir: Path, fps: float) -> Iterator[dict]:
+        """Yield `{"frame": i, "tracks": [...], ...}` for every frame, in frame order."""
+
+
+def frame_paths(frames_dir: Path) -> list[Path]:
+    """The clip's frames in name order (the order the protocol defines)."""
+    return sorted(Path(frames_dir).glob("*.png"))
+
+
+def iter_frames(frames_dir: Path) -> Iterator[tuple[int, "np.ndarray"]]:
+    """(index, BGR image) for every frame; raises naming the file when one cannot be read."""
+    import cv2
+
+    for index, path in enumerate(frame_paths(frames_dir)):
+        image = cv2.imread(str(path), cv2.IMREAD_COLOR)
+        if image is None:
+            raise OSError(f"{path}: cannot read image")
+        yield index, image

@@ -1,0 +1,85 @@
+"""`wavebench run`: run detector adapters over a suite (or a folder of clips) and score them."""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from detector_adapters.registry import AdapterError, Registry
+
+from ..harness import SuiteInfo, describe_failures, hash_of_clips, run_adapters
+from ..publish import DEFAULT_MAX_PREVIEWS, publish
+from ..truth import ClipError, find_clips, load_clip
+
+DEFAULT_RESULTS = Path("results")
+
+
+def add_source_arguments(parser: argparse.ArgumentParser) -> None:
+    """--suite / --clips and where results go (shared by run, leaderboard, regress)."""
+    source = parser.add_mutually_exclusive_group(required=True)
+    source.add_argument("--suite", help="suite name (scenes/suites/NAME.yaml) or path; rendered via the cache")
+    source.add_argument("--clips", type=Path, help="a folder of clip folders (docs/dataset-format.md)")
+    parser.add_argument("--name", help="suite name for --clips (default: the folder's name)")
+    parser.add_argument("--results", type=Path, default=DEFAULT_RESULTS,
+                        help="parent folder of results/<suite>/ (default: results)")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_source_arguments(parser)
+    parser.add_argument("--adapters", required=True,
+                        help="comma-separated adapter names, or YAML registration files (docs/adapters.md)")
+    parser.add_argument("--register", action="append", default=[], type=Path, metavar="YAML",
+                        help="register an external adapter from a YAML file (repeatable)")
+    parser.add_argument("--timeout", type=float, help="per-clip timeout in seconds (default: the adapter's, "
+                        "else 60 s + 1 s per frame)")
+    parser.add_argument("--jobs", type=int, default=1, help="clips run at the same time (default 1)")
+    parser.add_argument("--executor", default="local", help="render executor for --suite (default local)")
+    parser.add_argument("--workers", type=int, default=1, help="render workers for --suite (default 1)")
+    parser.add_argument("--previews", type=int, default=DEFAULT_MAX_PREVIEWS, help="clips with a preview image")
+
+
+def resolve_source(args) -> tuple[list[Path], SuiteInfo]:
+    """The clip folders and the suite's name and hash, from --suite or --clips."""
+    if args.clips is not None:
+        clips = find_clips(args.clips)
+        return clips, SuiteInfo(args.name or args.clips.resolve().name, hash_of_clips(clips))
+    try:
+        from .. import suites
+    except ModuleNotFoundError as exc:
+        raise ClipError(f"--suite needs benchmark.suites, which is not available ({exc}); use --clips DIR") from None
+    suite = suites.load_suite(args.suite)
+    clips = suites.ensure_rendered(suite, executor=getattr(args, "executor", "local"),
+                                   workers=getattr(args, "workers", 1))
+    return [Path(c) for c in clips], SuiteInfo(suite.name, suite.hash)
+
+
+def adapters_from(args):
+    registry = Registry(args.register)
+    tokens = [t.strip() for t in args.adapters.split(",") if t.strip()]
+    if not tokens:
+        raise AdapterError("--adapters: give at least one adapter name")
+    return registry.resolve(tokens)
+
+
+def score_and_publish(args, clips, suite, adapters) -> tuple[dict, Path, list[dict]]:
+    out_dir = args.results / suite.name
+    results = run_adapters(clips, adapters, out_dir, suite, timeout_s=args.timeout, jobs=args.jobs)
+    board, page = publish(out_dir, suite.name, suite.hash, [load_clip(c) for c in clips], args.previews)
+    return board, page, results
+
+
+def run(args) -> int:
+    try:
+        clips, suite = resolve_source(args)
+        adapters = adapters_from(args)
+    except (ClipError, AdapterError) as exc:
+        print(f"wavebench run: {exc}", file=sys.stderr)
+        return 2
+    print(f"wavebench run: suite {suite.name} ({suite.hash}), {len(clips)} clips, "
+          f"adapters {', '.join(a.name for a in adapters)}", file=sys.stderr)
+    board, page, results = score_and_publish(args, clips, suite, adapters)
+    print((args.results / suite.name / "leaderboard.md").read_text())
+    for line in describe_failures(results):
+        print(f"wavebench run: failed: {line}", file=sys.stderr)
+    print(f"leaderboard page: {page.resolve()}")
+    return 0

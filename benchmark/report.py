@@ -1,0 +1,151 @@
+"""The static leaderboard page: index.html with matplotlib plots and clip previews.
+
+The page uses only relative links (plots/, previews/), so the results folder can be
+copied or served as it is.
+"""
+from __future__ import annotations
+
+import html
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
+
+from .leaderboard import BREAKDOWN_COLUMNS, COLUMNS, UPPER_BOUND_NOTE, display_name, stamp_line  # noqa: E402
+from .results import atomic_write_bytes  # noqa: E402
+from .truth import CONDITION_KEYS  # noqa: E402
+
+STYLE = """
+body { font-family: sans-serif; margin: 2em; color: #222; }
+table { border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }
+th, td { border: 1px solid #bbb; padding: 0.3em 0.6em; text-align: right; }
+th:first-child, td:first-child { text-align: left; }
+tr.upper-bound { background: #eef; font-style: italic; }
+.badge { background: #447; color: white; border-radius: 3px; padding: 0 0.3em; font-size: 0.8em; }
+img { max-width: 100%; border: 1px solid #ccc; }
+"""
+
+
+def _save(fig, path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp.png")
+    fig.savefig(tmp, dpi=90, bbox_inches="tight")
+    plt.close(fig)
+    tmp.replace(path)
+
+
+def plot_detection_vs_altitude(board: dict, path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    for row in board["rows"]:
+        points = [(float(v), m["dr"]) for v, m in row["breakdown"]["altitude_m"].items()
+                  if v != "n/a" and m["dr"] is not None]
+        if points:
+            points.sort()
+            ax.plot([p[0] for p in points], [100 * p[1] for p in points], marker="o",
+                    linestyle="--" if row["upper_bound"] else "-", label=display_name(row))
+    ax.set_xlabel("altitude (m)")
+    ax.set_ylabel("detection rate (%)")
+    ax.set_ylim(-5, 105)
+    ax.grid(alpha=0.3)
+    if ax.lines:
+        ax.legend(fontsize=7)
+    else:
+        ax.text(0.5, 0.5, "no waving clips with an altitude", ha="center", transform=ax.transAxes)
+    _save(fig, path)
+
+
+def plot_time_to_detection(board: dict, path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    labels = [display_name(row) for row in board["rows"]]
+    for i, row in enumerate(board["rows"]):
+        values = row["metrics"]["ttd_s"]
+        if values:
+            ax.boxplot([values], positions=[i], widths=0.5)
+            ax.scatter([i] * len(values), values, s=8, alpha=0.6)
+    ax.set_xticks(range(len(labels)), labels, rotation=30, ha="right", fontsize=7)
+    ax.set_ylabel("time to first correct detection (s)")
+    ax.grid(alpha=0.3)
+    _save(fig, path)
+
+
+def plot_runtime(board: dict, path: Path) -> None:
+    fig, ax = plt.subplots(figsize=(6, 3.5))
+    labels = [display_name(row) for row in board["rows"]]
+    reported = [row["metrics"]["ms_per_frame"] or 0.0 for row in board["rows"]]
+    wall = [row["metrics"]["wall_ms_per_frame"] or 0.0 for row in board["rows"]]
+    xs = range(len(labels))
+    ax.bar([x - 0.2 for x in xs], reported, width=0.4, label="reported by the adapter")
+    ax.bar([x + 0.2 for x in xs], wall, width=0.4, label="wall clock (incl. start, decoding)")
+    ax.set_xticks(list(xs), labels, rotation=30, ha="right", fontsize=7)
+    ax.set_ylabel("ms per frame")
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3, axis="y")
+    _save(fig, path)
+
+
+PLOTS = (("detection_vs_altitude.png", "Detection rate against altitude", plot_detection_vs_altitude),
+         ("time_to_detection.png", "Time to first correct detection after the gesture starts", plot_time_to_detection),
+         ("runtime.png", "Runtime per frame", plot_runtime))
+
+
+def _table(rows: list[dict], columns, metrics_of) -> str:
+    head = "<tr><th>adapter</th>" + "".join(f"<th>{html.escape(h)}</th>" for h, _ in columns) + "</tr>"
+    body = []
+    for row in rows:
+        metrics = metrics_of(row)
+        if metrics is None:
+            continue
+        name = html.escape(row["adapter"])
+        if row["upper_bound"]:
+            name += f' <span class="badge" title="{UPPER_BOUND_NOTE}">upper bound</span>'
+        css = ' class="upper-bound"' if row["upper_bound"] else ""
+        body.append(f"<tr{css}><td>{name}</td>" + "".join(f"<td>{html.escape(get(metrics))}</td>" for _, get in columns) + "</tr>")
+    return f"<table>{head}{''.join(body)}</table>"
+
+
+def page(board: dict, previews: list[str]) -> str:
+    e = html.escape
+    parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>wavebench: {e(board['suite'])}</title>",
+             f"<style>{STYLE}</style></head><body>",
+             f"<h1>Leaderboard: {e(board['suite'])}</h1>", f"<p class='stamp'>{e(stamp_line(board))}</p>",
+             "<table id='versions'><tr><th>adapter</th><th>version</th><th>suite hash</th><th>generator</th><th>Blender</th></tr>"]
+    for row in board["rows"]:
+        parts.append(f"<tr><td>{e(display_name(row))}</td><td>{e(', '.join(row['adapter_version']))}</td>"
+                     f"<td>{e(row['suite_hash'])}</td><td>{e(', '.join(row['generator_version']))}</td>"
+                     f"<td>{e(', '.join(row['blender_version']))}</td></tr>")
+    parts.append("</table>")
+    parts.append("<h2>Scores</h2>" + _table(board["rows"], COLUMNS, lambda row: row["metrics"]).replace("<table>", "<table id='leaderboard'>", 1))
+    if any(row["upper_bound"] for row in board["rows"]):
+        parts.append(f"<p>Rows marked <span class='badge'>upper bound</span> are not detectors: {UPPER_BOUND_NOTE}.</p>")
+    parts.append("<p>DR / FDR / MR: Table II protocol on waving clips; FDR walk / run: Table III; "
+                 "trial success: Table IV; definitions in docs/metrics.md.</p>")
+    for name, title, _ in PLOTS:
+        parts.append(f"<h3>{e(title)}</h3><img class='plot' src='plots/{name}' alt='{e(title)}'>")
+    for key in CONDITION_KEYS:
+        values = sorted({v for row in board["rows"] for v in row["breakdown"][key]})
+        for value in values:
+            parts.append(f"<h3>{e(key)} = {e(value)}</h3>")
+            parts.append(_table(board["rows"], BREAKDOWN_COLUMNS, lambda row, k=key, v=value: row["breakdown"][k].get(v)))
+    failures = [(row["adapter"], f) for row in board["rows"] for f in row["failures"]]
+    if failures:
+        parts.append("<h2>Failed runs</h2><ul id='failures'>")
+        parts += [f"<li>{e(a)} on {e(f['clip'])}: <b>{e(f['status'])}</b>: {e(f['reason'])}</li>" for a, f in failures]
+        parts.append("</ul>")
+    if previews:
+        parts.append("<h2>Clip previews</h2><p>Green: upper body of the signaller; grey: other people; yellow: hands; "
+                     "blue: correct signal box; orange: on the signaller without a hand; red: false; white: other tracks.</p>")
+        parts += [f"<h3>{e(Path(p).stem)}</h3><img class='preview' src='{e(p)}' alt='preview {e(Path(p).stem)}'>" for p in previews]
+    parts.append("</body></html>")
+    return "\n".join(parts)
+
+
+def write_page(board: dict, out_dir: Path) -> Path:
+    out_dir = Path(out_dir)
+    for name, _, plot in PLOTS:
+        plot(board, out_dir / "plots" / name)
+    previews = [f"previews/{clip}.jpg" for clip in board["clips"] if (out_dir / "previews" / f"{clip}.jpg").exists()]
+    path = out_dir / "index.html"
+    atomic_write_bytes(path, page(board, previews).encode())
+    return path

@@ -1,0 +1,127 @@
+"""Scoring one clip's detections against its ground truth (definitions: docs/metrics.md).
+
+A *signal box* is the box of a track that is both periodic and stationary. In a frame,
+a signal box is
+- **correct** when it overlaps (positive intersection area) the upper-body box of a
+  person who is signalling in that frame and contains (borders included) one of that
+  person's hand points;
+- **on the signaller** when it is not correct but overlaps the body of a signalling person;
+- **false** otherwise: off the body of everyone who is signalling (on the ground, a tree,
+  a walker, a person standing still).
+"""
+from __future__ import annotations
+
+from .detections import Detections
+from .trials import score_trial
+from .truth import ClipTruth
+
+CORRECT, ON_SIGNALLER, FALSE = "correct", "on_signaller", "false"
+FRAME_IOU = 0.3  # frame-level matching threshold against upper-body boxes
+
+
+def overlaps(a, b) -> bool:
+    return min(a[2], b[2]) > max(a[0], b[0]) and min(a[3], b[3]) > max(a[1], b[1])
+
+
+def contains(box, point) -> bool:
+    return box[0] <= point[0] <= box[2] and box[1] <= point[1] <= box[3]
+
+
+def iou(a, b) -> float:
+    w = min(a[2], b[2]) - max(a[0], b[0])
+    h = min(a[3], b[3]) - max(a[1], b[1])
+    if w <= 0 or h <= 0:
+        return 0.0
+    inter = w * h
+    return inter / ((a[2] - a[0]) * (a[3] - a[1]) + (b[2] - b[0]) * (b[3] - b[1]) - inter)
+
+
+def classify(box, signallers) -> str:
+    """The class of one signal box given the frame's signalling persons."""
+    on_body = False
+    for person in signallers:
+        if overlaps(box, person.upper) and any(contains(box, hand) for hand in person.hands):
+            return CORRECT
+        on_body = on_body or overlaps(box, person.body)
+    return ON_SIGNALLER if on_body else FALSE
+
+
+def match_count(predicted: list, truth: list, threshold: float = FRAME_IOU) -> int:
+    """One-to-one greedy matching by descending IoU; the number of matched pairs."""
+    pairs = sorted(((iou(p, t), i, j) for i, p in enumerate(predicted) for j, t in enumerate(truth)), reverse=True)
+    used_p, used_t, matched = set(), set(), 0
+    for value, i, j in pairs:
+        if value < threshold:
+            break
+        if i not in used_p and j not in used_t:
+            used_p.add(i)
+            used_t.add(j)
+            matched += 1
+    return matched
+
+
+def table3_group(actions) -> str | None:
+    """Walking/running clips of Table III, by the actions present."""
+    walk, run = "walk" in actions, "run" in actions
+    return "walk_run" if walk and run else "walk" if walk else "run" if run else None
+
+
+def score_clip(truth: ClipTruth, detections: Detections) -> dict:
+    """Every per-clip quantity the leaderboard aggregates (JSON-ready)."""
+    first_correct = first_signal_box = None
+    any_false = False
+    false_onsets, previous_false = 0, False
+    tp = fp = fn = 0
+    classes_per_frame = []
+    for t, (persons, tracks) in enumerate(zip(truth.frames, detections.frames)):
+        signallers = [p for p in persons if p.signalling]
+        boxes = [tr.box for tr in tracks if tr.is_signal]
+        classes = [classify(box, signallers) for box in boxes]
+        classes_per_frame.append(classes)
+        if boxes and first_signal_box is None:
+            first_signal_box = t
+        if CORRECT in classes and first_correct is None:
+            first_correct = t
+        has_false = FALSE in classes
+        any_false = any_false or has_false
+        false_onsets += has_false and not previous_false
+        previous_false = has_false
+        truth_boxes = [p.upper for p in signallers]
+        matched = match_count(boxes, truth_boxes) if boxes and truth_boxes else 0
+        tp += matched
+        fp += len(boxes) - matched
+        fn += len(truth_boxes) - matched
+    signal_frames = truth.signal_frames()
+    gesture_start = signal_frames[0] if signal_frames else None
+    if gesture_start is not None:
+        kind = "signal"
+        outcome = "correct" if first_correct is not None else "false_positive" if any_false else "miss"
+    else:
+        kind = "no_signal"
+        outcome = "false_detection" if first_signal_box is not None else "clean"
+    return {
+        "kind": kind,
+        "outcome": outcome,
+        "table3_group": table3_group(truth.actions) if kind == "no_signal" else None,
+        "gesture_start_frame": gesture_start,
+        "first_correct_frame": first_correct,
+        "time_to_detection_s": (first_correct - gesture_start) / truth.fps if first_correct is not None else None,
+        "false_alarms": false_onsets,
+        "duration_s": truth.duration_s,
+        "frame_tp": tp, "frame_fp": fp, "frame_fn": fn,
+        "trial": score_trial(truth, classes_per_frame),
+    }
+
+
+def error_score(truth: ClipTruth) -> dict:
+    """The score of a clip whose adapter run failed: it detected nothing, and says why elsewhere."""
+    signal = bool(truth.signal_frames())
+    missed = sum(1 for persons in truth.frames for p in persons if p.signalling)
+    return {
+        "kind": "signal" if signal else "no_signal", "outcome": "error",
+        "table3_group": None if signal else table3_group(truth.actions),
+        "gesture_start_frame": truth.signal_frames()[0] if signal else None,
+        "first_correct_frame": None, "time_to_detection_s": None, "false_alarms": 0,
+        "duration_s": truth.duration_s, "frame_tp": 0, "frame_fp": 0, "frame_fn": missed,
+        "trial": score_trial(truth, None),
+    }

@@ -1,0 +1,168 @@
+"""Reading a clip folder (docs/dataset-format.md) into the compact ground truth the scorer uses.
+
+Boxes are tuples `(x_min, y_min, x_max, y_max)` in pixels, conventions of the dataset
+format. Camera centres are in the world frame, metres: `C = -R_wc^T t_wc`.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+CONDITION_KEYS = ("altitude_m", "light", "shake", "distractors")
+SIGNAL_ACTION = "wave_both"
+
+
+class ClipError(ValueError):
+    """A clip folder that cannot be used: names the folder (and file) at fault."""
+
+
+def is_signalling(person: dict) -> bool:
+    """A person counts as signalling in a frame when waving both arms with some pixel visible."""
+    return (person.get("action") == SIGNAL_ACTION and bool(person.get("gesture_active"))
+            and person.get("box_visible") is not None and person.get("box_upper") is not None)
+
+
+def union(a, b):
+    if a is None:
+        return b
+    if b is None:
+        return a
+    return (min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3]))
+
+
+@dataclass(frozen=True)
+class Person:
+    id: int
+    action: str
+    signalling: bool
+    body: tuple | None  # visible box united with the upper-body box; None when unseen
+    upper: tuple | None
+    hands: tuple  # ((x, y), ...)
+
+
+@dataclass
+class ClipTruth:
+    clip_id: str
+    path: Path
+    fps: float
+    width: int
+    height: int
+    num_frames: int
+    conditions: dict
+    generator_version: str
+    blender_version: str
+    frames: list  # per frame: tuple[Person, ...]
+    camera_centres: np.ndarray | None = None  # (num_frames, 3) world-frame camera centres
+    legs: list | None = None  # explicit leg start frames from annotations["flight"]["legs"]
+    actions: frozenset = field(default_factory=frozenset)
+
+    @property
+    def duration_s(self) -> float:
+        return self.num_frames / self.fps
+
+    def signal_frames(self) -> list[int]:
+        return [t for t, persons in enumerate(self.frames) if any(p.signalling for p in persons)]
+
+    def has_subject(self) -> bool:
+        """Whether anyone in the clip ever waves both arms (the trial's subject)."""
+        return SIGNAL_ACTION in self.actions
+
+
+def _box(value):
+    return None if value is None else tuple(float(v) for v in value)
+
+
+def _person(raw: dict) -> Person:
+    upper = _box(raw.get("box_upper"))
+    visible = _box(raw.get("box_visible"))
+    return Person(
+        id=raw.get("id"), action=raw.get("action", ""), signalling=is_signalling(raw),
+        body=union(visible, upper) if visible is not None else None, upper=upper,
+        hands=tuple((float(h["xy"][0]), float(h["xy"][1])) for h in raw.get("hands") or []),
+    )
+
+
+def _camera_centre(camera: dict | None):
+    if not camera or "R_wc" not in camera or "t_wc" not in camera:
+        return None
+    rotation = np.asarray(camera["R_wc"], dtype=float)
+    return -rotation.T @ np.asarray(camera["t_wc"], dtype=float)
+
+
+def check_complete(clip_dir: Path) -> dict:
+    """The clip's COMPLETE marker, checked against annotations.json; raises ClipError."""
+    marker = clip_dir / "COMPLETE"
+    if not marker.is_file():
+        raise ClipError(f"{clip_dir}: no COMPLETE marker; an unfinished clip is never used")
+    try:
+        complete = json.loads(marker.read_text())
+    except json.JSONDecodeError as exc:
+        raise ClipError(f"{marker}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
+    return complete
+
+
+def load_clip(clip_dir: str | Path) -> ClipTruth:
+    """Load and check one clip folder; raises ClipError naming the file and key at fault."""
+    clip_dir = Path(clip_dir)
+    complete = check_complete(clip_dir)
+    ann_path = clip_dir / "annotations.json"
+    try:
+        raw_bytes = ann_path.read_bytes()
+    except FileNotFoundError:
+        raise ClipError(f"{ann_path}: missing") from None
+    expected = complete.get("annotations_sha256")
+    if expected and hashlib.sha256(raw_bytes).hexdigest() != expected:
+        raise ClipError(f"{ann_path}: does not match the sha256 in {clip_dir / 'COMPLETE'}")
+    try:
+        ann = json.loads(raw_bytes)
+    except json.JSONDecodeError as exc:
+        raise ClipError(f"{ann_path}:{exc.lineno}: not valid JSON ({exc.msg})") from None
+    return truth_from_annotations(ann, clip_dir)
+
+
+def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
+    ann_path = clip_dir / "annotations.json"
+    for key in ("fps", "num_frames", "frames"):
+        if key not in ann:
+            raise ClipError(f"{ann_path}: key '{key}' missing")
+    num_frames = int(ann["num_frames"])
+    frames: list = [()] * num_frames
+    centres = np.full((num_frames, 3), np.nan)
+    actions = set()
+    for position, frame in enumerate(ann["frames"]):
+        index = frame.get("index", position)
+        if not 0 <= index < num_frames:
+            raise ClipError(f"{ann_path}: key 'frames[{position}].index': {index} outside 0..{num_frames - 1}")
+        persons = tuple(_person(p) for p in frame.get("persons") or [])
+        actions.update(p.action for p in persons)
+        frames[index] = persons
+        centre = _camera_centre(frame.get("camera"))
+        if centre is not None:
+            centres[index] = centre
+    legs = (ann.get("flight") or {}).get("legs")
+    return ClipTruth(
+        clip_id=str(ann.get("clip_id", clip_dir.name)), path=clip_dir, fps=float(ann["fps"]),
+        width=int(ann.get("width", 0)), height=int(ann.get("height", 0)), num_frames=num_frames,
+        conditions={k: (ann.get("conditions") or {}).get(k) for k in CONDITION_KEYS},
+        generator_version=str(ann.get("generator_version", "?")),
+        blender_version=str(ann.get("blender_version", "?")),
+        frames=frames, camera_centres=None if np.isnan(centres).all() else centres,
+        legs=[int(leg["start_frame"]) for leg in legs] if legs else None,
+        actions=frozenset(actions),
+    )
+
+
+def find_clips(folder: str | Path) -> list[Path]:
+    """Clip folders directly inside `folder` (those holding annotations.json), in name order."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise ClipError(f"{folder}: not a folder")
+    clips = sorted(p for p in folder.iterdir() if p.is_dir() and (p / "annotations.json").exists()
+                   and not p.name.endswith(".partial"))
+    if not clips:
+        raise ClipError(f"{folder}: holds no clip folders (folders with annotations.json)")
+    return clips

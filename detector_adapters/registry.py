@@ -1,0 +1,148 @@
+"""The adapter registry: Python adapters by entry point, external commands by YAML file.
+
+Python adapters register in the entry-point group ``wavebench.adapters`` (pyproject.toml);
+the registry imports one only when it is asked for, checks that it subclasses
+`detector_adapters.base.Adapter`, and lists the known names when a name is wrong. An
+external command in any language registers through a small YAML file (docs/adapters.md)::
+
+    name: my_detector
+    version: "1.3"
+    command: ["{here}/build/my_detector", "--config", "{here}/my.ini"]
+    timeout_s: 300
+"""
+from __future__ import annotations
+
+import importlib.metadata
+import shlex
+from dataclasses import dataclass
+from pathlib import Path
+
+from generator.spec_errors import SpecError, load_yaml
+
+from .base import Adapter
+
+GROUP = "wavebench.adapters"
+YAML_KEYS = {"name", "version", "description", "command", "timeout_s", "env"}
+YAML_REQUIRED = ("name", "command")
+PLACEHOLDERS = ("{frames}", "{fps}", "{here}")
+
+
+class AdapterError(ValueError):
+    """An adapter that cannot be found, loaded or checked."""
+
+
+@dataclass
+class CommandAdapter(Adapter):
+    """An external program registered by a YAML file; spoken to only through the protocol.
+
+    `argv` may hold the placeholders {frames}, {fps} (the clip's frames folder and frame
+    rate) and {here} (the folder of the YAML file). Without {frames} and {fps} the harness
+    appends ``--frames DIR --fps F``.
+    """
+
+    name: str = ""
+    version: str = "0"
+    description: str = ""
+    argv: tuple = ()
+    here: Path = Path(".")
+    timeout_s: float | None = None
+    env: dict | None = None
+
+    def command(self, frames_dir: Path, fps: float) -> list[str]:
+        values = {"{frames}": str(frames_dir), "{fps}": repr(float(fps)), "{here}": str(self.here)}
+        out = []
+        for arg in self.argv:
+            for placeholder, value in values.items():
+                arg = arg.replace(placeholder, value)
+            out.append(arg)
+        if not any("{frames}" in a or "{fps}" in a for a in self.argv):
+            out += ["--frames", str(frames_dir), "--fps", repr(float(fps))]
+        return out
+
+
+def load_registration(path: str | Path) -> CommandAdapter:
+    """Read one YAML registration; every problem names the file, line and key."""
+    doc = load_yaml(path)
+    data = doc.data
+    if not isinstance(data, dict):
+        raise doc.error((), "an adapter registration must be a mapping")
+    for key in data:
+        if key not in YAML_KEYS:
+            raise doc.error((key,), f"unknown key; expected one of {sorted(YAML_KEYS)}")
+    for key in YAML_REQUIRED:
+        if key not in data:
+            raise doc.error((), f"missing required key '{key}'")
+    name = data["name"]
+    if not isinstance(name, str) or not name.replace("_", "").replace("-", "").isalnum():
+        raise doc.error(("name",), f"must be a name of letters, digits, '_' or '-', got {name!r}")
+    command = data["command"]
+    if isinstance(command, str):
+        command = shlex.split(command)
+    if not isinstance(command, list) or not command or not all(isinstance(a, str) for a in command):
+        raise doc.error(("command",), "must be a non-empty list of strings (or one shell-quoted string)")
+    timeout = data.get("timeout_s")
+    if timeout is not None and (isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or timeout <= 0):
+        raise doc.error(("timeout_s",), f"must be a positive number of seconds, got {timeout!r}")
+    env = data.get("env")
+    if env is not None and not (isinstance(env, dict) and all(isinstance(v, (str, int, float)) for v in env.values())):
+        raise doc.error(("env",), "must map variable names to strings")
+    version = data.get("version", "0")
+    if not isinstance(version, (str, int, float)) or isinstance(version, bool):
+        raise doc.error(("version",), f"must be a string, got {version!r}")
+    return CommandAdapter(
+        name=name, version=str(version), description=str(data.get("description", "")),
+        argv=tuple(command), here=Path(path).resolve().parent,
+        timeout_s=float(timeout) if timeout is not None else None,
+        env={k: str(v) for k, v in env.items()} if env else None,
+    )
+
+
+class Registry:
+    """Every adapter the harness can run: entry points plus YAML registrations."""
+
+    def __init__(self, yaml_files=(), group: str = GROUP):
+        self._entry_points = {ep.name: ep for ep in importlib.metadata.entry_points(group=group)}
+        self._commands: dict[str, CommandAdapter] = {}
+        for path in yaml_files:
+            self.add_yaml(path)
+
+    def add_yaml(self, path: str | Path) -> str:
+        adapter = load_registration(path)
+        if adapter.name in self._entry_points or adapter.name in self._commands:
+            raise SpecError(str(path), None, "name", f"adapter name '{adapter.name}' is already registered")
+        self._commands[adapter.name] = adapter
+        return adapter.name
+
+    def names(self) -> list[str]:
+        return sorted([*self._entry_points, *self._commands])
+
+    def get(self, name: str) -> Adapter:
+        """A fresh instance of the adapter registered as `name`."""
+        if name in self._commands:
+            return self._commands[name]
+        entry = self._entry_points.get(name)
+        if entry is None:
+            raise AdapterError(f"unknown adapter '{name}'; known adapters: {', '.join(self.names())}")
+        try:
+            cls = entry.load()
+        except Exception as exc:  # an entry point that does not import is reported, not raised raw
+            raise AdapterError(f"adapter '{name}' ({entry.value}) cannot be loaded: "
+                               f"{type(exc).__name__}: {exc}") from exc
+        if not (isinstance(cls, type) and issubclass(cls, Adapter)):
+            raise AdapterError(f"adapter '{name}' ({entry.value}) is not a subclass of "
+                               f"detector_adapters.base.Adapter")
+        if cls.name and cls.name != name:
+            raise AdapterError(f"adapter '{name}' ({entry.value}) calls itself '{cls.name}'; "
+                               f"the entry-point name and the class's `name` must agree")
+        adapter = cls()
+        adapter.name = name
+        return adapter
+
+    def resolve(self, tokens) -> list[Adapter]:
+        """Adapters for names or YAML paths (a token ending in .yaml/.yml is registered first)."""
+        out = []
+        for token in tokens:
+            if token.endswith((".yaml", ".yml")):
+                token = self.add_yaml(token)
+            out.append(self.get(token))
+        return out
