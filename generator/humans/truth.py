@@ -1,0 +1,97 @@
+"""Per-person ground truth from posed geometry and the rendered instance-id pass.
+
+Plain Python (numpy, OpenCV). Conventions of docs/dataset-format.md: X_cam = R_wc @ X_world +
+t_wc, u ~ K @ X_cam, pixel (i, j) covers [i, i+1) x [j, j+1) and has its centre at
+(i + 0.5, j + 0.5); boxes are [x_min, y_min, x_max, y_max] in those coordinates.
+"""
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+MIN_DEPTH_M = 0.05
+SUBPIXEL_BITS = 4
+SUPERSAMPLE = 4        # the silhouette is rasterised on a 4x finer grid (edges cost 1/4 px)
+
+
+def project_points(camera: dict, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """World points (N, 3) -> pixel coordinates (N, 2) and camera depths (N,)."""
+    R = np.asarray(camera["R_wc"], dtype=float)
+    t = np.asarray(camera["t_wc"], dtype=float)
+    K = np.asarray(camera["K"], dtype=float)
+    cam = points @ R.T + t
+    z = cam[:, 2]
+    uvw = cam @ K.T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        uv = uvw[:, :2] / uvw[:, 2:3]
+    return uv, z
+
+
+def point_box(uv: np.ndarray) -> list[float] | None:
+    if len(uv) == 0:
+        return None
+    return [round(float(v), 3) for v in (*uv.min(axis=0), *uv.max(axis=0))]
+
+
+def mask_box(mask: np.ndarray) -> list[float] | None:
+    """Box of the True pixels of an HxW mask, in pixel-edge coordinates; None if empty."""
+    ys, xs = np.nonzero(mask)
+    if len(xs) == 0:
+        return None
+    return [float(xs.min()), float(ys.min()), float(xs.max() + 1), float(ys.max() + 1)]
+
+
+def silhouette_pixels(uv: np.ndarray, z: np.ndarray, triangles: np.ndarray) -> int:
+    """Pixels covered by the projected triangles if nothing occluded them and the image had
+    no edges (pixel centres inside a triangle count)."""
+    front = np.all(z[triangles] > MIN_DEPTH_M, axis=1)
+    tris = triangles[front]
+    if len(tris) == 0:
+        return 0
+    lo = np.floor(uv[tris].reshape(-1, 2).min(axis=0)).astype(int) - 1
+    hi = np.ceil(uv[tris].reshape(-1, 2).max(axis=0)).astype(int) + 1
+    size = (hi - lo) * SUPERSAMPLE
+    if size[0] * size[1] > 4e7:
+        raise ValueError("a person covers an implausible area; is the camera inside them?")
+    canvas = np.zeros((size[1], size[0]), dtype=np.uint8)
+    scale = 1 << SUBPIXEL_BITS
+    pts = np.round(((uv[tris] - lo) * SUPERSAMPLE - 0.5) * scale).astype(np.int32)
+    for tri in pts:
+        cv2.fillConvexPoly(canvas, tri, 1, lineType=cv2.LINE_8, shift=SUBPIXEL_BITS)
+    return int(round(canvas.sum() / SUPERSAMPLE ** 2))
+
+
+def person_truth(*, person_id: int, instance_id: int, state, vertices: np.ndarray,
+                 triangles: np.ndarray, upper_mask: np.ndarray, hands: dict, hand_unoccluded: dict,
+                 camera: dict, instance_ids: np.ndarray) -> dict:
+    """One entry of a frame's `persons` list."""
+    height, width = instance_ids.shape[:2]
+    uv, z = project_points(camera, vertices)
+    front = z > MIN_DEPTH_M
+    mask = instance_ids == instance_id
+    visible_px = int(mask.sum())
+    full_px = silhouette_pixels(uv, z, triangles)
+    hand_list = []
+    for side in ("left", "right"):
+        huv, hz = project_points(camera, np.asarray(hands[side], dtype=float)[None, :])
+        x, y = float(huv[0, 0]), float(huv[0, 1])
+        inside = hz[0] > MIN_DEPTH_M and 0 <= x < width and 0 <= y < height
+        hand_list.append({"side": side, "xy": [round(x, 3), round(y, 3)],
+                          "visible": bool(inside and hand_unoccluded[side])})
+    root = vertices.mean(axis=0)
+    return {
+        "id": person_id,
+        "action": state.action,
+        "box_visible": mask_box(mask),
+        "box_amodal": point_box(uv[front]),
+        "box_upper": point_box(uv[front & upper_mask]),
+        "hands": hand_list,
+        "visible_fraction": round(min(1.0, visible_px / full_px), 4) if full_px else 0.0,
+        "gesture_active": bool(state.gesture_active),
+        "gesture_rate_hz": state.gesture_rate_hz,
+        "action_rate_hz": state.action_rate_hz,
+        "position_world": [round(float(state.position[0]), 4), round(float(state.position[1]), 4), 0.0],
+        "heading_deg": round(float(state.heading_deg), 3),
+        "speed_mps": state.speed_mps,
+        "centroid_world": [round(float(v), 4) for v in root],
+    }
