@@ -1,0 +1,23 @@
+// DBSCAN (Ester et al. 1996) over 2-D points, with a uniform-grid spatial index.
+#pragma once
+#include <vector>
+#include <opencv2/core.hpp>
+
+namespace refdet {
+
+enum class Metric { L2, L1 };
+
+struct DbscanOptions {
+    double eps = 0.2;       // neighbourhood radius, in the points' units
+    int min_points = 10;    // core point: at least this many neighbours, itself included
+    Metric metric = Metric::L2;
+    bool use_grid = true;   // false: brute-force neighbour search (the reference path)
+};
+
+constexpr int kNoise = -1;
+
+// Cluster label per point: kNoise or 0..k-1. Points are visited in index order and each
+// neighbourhood in ascending index order, so the labels do not depend on the index used.
+std::vector<int> dbscan(const std::vector<cv::Point2d>& points, const DbscanOptions& options);
+
+}  // namespace refdet

@@ -1,0 +1,38 @@
+#include "ego_motion.hpp"
+
+#include <opencv2/calib3d.hpp>
+
+#include "geometry.hpp"
+
+namespace refdet {
+
+std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matches,
+                                                      std::string& failure) const {
+    const int n = static_cast<int>(matches.cur.size());
+    if (n < params_.min_matches) {
+        failure = "motion estimation failed: " + std::to_string(n) + " feature matches < min_matches " +
+                  std::to_string(params_.min_matches);
+        return std::nullopt;
+    }
+    EgoMotion out;
+    if (!params_.ego_motion) {
+        out.inlier.assign(n, 1);
+        return out;
+    }
+    cv::Mat mask;
+    const cv::Mat h = cv::findHomography(matches.cur, matches.prev, cv::LMEDS, 3.0, mask,
+                                         params_.homography_max_iters, params_.homography_confidence);
+    if (h.empty()) {
+        failure = "motion estimation failed: no homography from " + std::to_string(n) + " matches";
+        return std::nullopt;
+    }
+    out.t_to_prev = cv::Matx33d(h);
+    if (!is_usable_homography(out.t_to_prev)) {
+        failure = "motion estimation failed: degenerate homography";
+        return std::nullopt;
+    }
+    out.inlier.assign(mask.ptr<unsigned char>(), mask.ptr<unsigned char>() + n);
+    return out;
+}
+
+}  // namespace refdet

@@ -1,0 +1,31 @@
+// Stage 3: the camera's inter-frame motion T_t^{t-1} (frame t pixels -> frame t-1 pixels)
+// as a full homography: least median of squares over the LK matches, outliers pruned,
+// Levenberg-Marquardt refinement on the inliers (cv::findHomography with cv::LMEDS does
+// all three: LMedS sampling, inlier mask from the median residual, LM refinement).
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+#include <opencv2/core.hpp>
+
+#include "feature_tracker.hpp"
+#include "params.hpp"
+
+namespace refdet {
+
+struct EgoMotion {
+    cv::Matx33d t_to_prev = cv::Matx33d::eye();  // T_t^{t-1}
+    std::vector<unsigned char> inlier;           // per match
+};
+
+class EgoMotionEstimator {
+public:
+    explicit EgoMotionEstimator(const Params& params) : params_(params) {}
+    // Empty with `failure` set when there are too few matches or no usable homography.
+    std::optional<EgoMotion> estimate(const FeatureMatches& matches, std::string& failure) const;
+
+private:
+    const Params& params_;
+};
+
+}  // namespace refdet

@@ -1,0 +1,65 @@
+#include "feature_tracker.hpp"
+
+#include <algorithm>
+#include <opencv2/features2d.hpp>
+#include <opencv2/video/tracking.hpp>
+
+namespace refdet {
+
+FeatureTracker::FeatureTracker(const Params& params, bool reuse_pyramid)
+    : params_(params), reuse_pyramid_(reuse_pyramid) {}
+
+void FeatureTracker::reset() {
+    prev_grey_.release();
+    prev_pyramid_.clear();
+    prev_corners_.clear();
+}
+
+std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) const {
+    std::vector<cv::KeyPoint> keypoints;
+    cv::FAST(grey, keypoints, params_.fast_threshold, true);
+    // Strongest first; ties broken by position so the order never depends on the sort.
+    std::sort(keypoints.begin(), keypoints.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+        if (a.response != b.response) return a.response > b.response;
+        if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
+        return a.pt.x < b.pt.x;
+    });
+    if (static_cast<int>(keypoints.size()) > params_.max_features) keypoints.resize(params_.max_features);
+    std::vector<cv::Point2f> corners;
+    corners.reserve(keypoints.size());
+    for (const auto& k : keypoints) corners.push_back(k.pt);
+    return corners;
+}
+
+FeatureMatches FeatureTracker::track(const cv::Mat& grey) {
+    const cv::Size window(params_.lk_window, params_.lk_window);
+    std::vector<cv::Mat> pyramid;
+    if (reuse_pyramid_) cv::buildOpticalFlowPyramid(grey, pyramid, window, params_.lk_levels);
+
+    FeatureMatches matches;
+    if (!prev_corners_.empty()) {
+        std::vector<cv::Point2f> next;
+        std::vector<unsigned char> status;
+        std::vector<float> error;
+        const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
+                                        params_.lk_iterations, params_.lk_epsilon);
+        if (reuse_pyramid_)
+            cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid, prev_corners_, next, status, error,
+                                     window, params_.lk_levels, criteria);
+        else
+            cv::calcOpticalFlowPyrLK(prev_grey_, grey, prev_corners_, next, status, error, window,
+                                     params_.lk_levels, criteria);
+        const cv::Rect2f frame(0, 0, static_cast<float>(grey.cols), static_cast<float>(grey.rows));
+        for (size_t i = 0; i < next.size(); ++i) {
+            if (!status[i] || !frame.contains(next[i])) continue;
+            matches.prev.push_back(prev_corners_[i]);
+            matches.cur.push_back(next[i]);
+        }
+    }
+    prev_corners_ = detect(grey);
+    prev_grey_ = grey;
+    prev_pyramid_ = std::move(pyramid);
+    return matches;
+}
+
+}  // namespace refdet

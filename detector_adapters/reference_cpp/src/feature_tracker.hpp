@@ -1,0 +1,35 @@
+// Stages 1-2: FAST corners in the current grey frame, pyramidal Lucas-Kanade from the
+// previous frame's corners into the current frame.
+#pragma once
+#include <vector>
+#include <opencv2/core.hpp>
+
+#include "params.hpp"
+
+namespace refdet {
+
+struct FeatureMatches {
+    std::vector<cv::Point2f> prev;  // frame t-1 pixels
+    std::vector<cv::Point2f> cur;   // frame t pixels, same index = same feature
+};
+
+class FeatureTracker {
+public:
+    // reuse_pyramid = false: the reference path, LK builds both pyramids itself each frame.
+    FeatureTracker(const Params& params, bool reuse_pyramid);
+    // Tracks the previous frame's corners into `grey` (none on the first frame), then
+    // detects this frame's corners for the next call.
+    FeatureMatches track(const cv::Mat& grey);
+    void reset();
+
+private:
+    std::vector<cv::Point2f> detect(const cv::Mat& grey) const;
+
+    const Params& params_;
+    bool reuse_pyramid_;
+    cv::Mat prev_grey_;
+    std::vector<cv::Mat> prev_pyramid_;
+    std::vector<cv::Point2f> prev_corners_;
+};
+
+}  // namespace refdet

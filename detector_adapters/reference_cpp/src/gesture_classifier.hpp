@@ -1,0 +1,40 @@
+// Stages 7-8: per track, periodicity of the mean-motion signal over the last N frames and
+// the camera-independent displacement over the same window (Eqs. 2-3).
+#pragma once
+#include <optional>
+
+#include "geometry.hpp"
+#include "params.hpp"
+#include "periodicity.hpp"
+#include "track_bank.hpp"
+
+namespace refdet {
+
+struct TrackReport {
+    int id = 0;
+    Box box;                              // frame t pixels
+    bool periodic = false;                // significant and in band
+    std::optional<double> frequency_hz;   // dominant frequency of the motion signal
+    std::optional<double> p_value;
+    std::optional<double> displacement_px;
+    bool stationary = false;
+    double score = 0;                     // 1 - p when in band, else 0
+};
+
+class GestureClassifier {
+public:
+    GestureClassifier(const Params& params, double fps, int window, bool reference_path);
+    // `ring` holds T_i^{i-1} up to the current frame t. Decisions need a full window of N
+    // samples (frames t-N+1..t); the displacement compares the current centre mapped into
+    // frame t-N+1 by T_t^{t-N+1} (Eq. 2, N-1 factors) with the centre N-1 frames ago.
+    TrackReport classify(const Track& track, const Box& box, const HomographyRing& ring);
+
+private:
+    bool in_band(double f) const;
+    const Params& params_;
+    double fps_;
+    int window_;
+    PeriodicityAnalyser analyser_;
+};
+
+}  // namespace refdet

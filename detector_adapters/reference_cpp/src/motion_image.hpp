@@ -1,0 +1,34 @@
+// Stage 4: the camera-independent inter-frame motion image D^t. I^t is warped into frame
+// t-1 by T_t^{t-1}, so D^t is indexed by frame t-1 pixels: D^t = lowpass(threshold(
+// |I*^t - I^{t-1}|)), zero where the warped frame has no data.
+#pragma once
+#include <deque>
+#include <opencv2/core.hpp>
+
+#include "geometry.hpp"
+#include "params.hpp"
+
+namespace refdet {
+
+class MotionImage {
+public:
+    // use_integral = false: the reference path, box sums by visiting every pixel.
+    MotionImage(const Params& params, bool use_integral);
+    // grey_t: frame t; grey_prev: frame t-1; t_to_prev: T_t^{t-1}.
+    void update(const cv::Mat& grey_t, const cv::Mat& grey_prev, const cv::Matx33d& t_to_prev);
+    void reset() { history_.clear(); }
+
+    const cv::Mat& image() const { return motion_; }  // CV_8U, frame t-1 pixels
+    // D at a frame t-1 pixel (0 outside the image).
+    double at(const cv::Point2d& p_prev) const;
+    // Eq. 1: sum of D over the box (frame t-1 pixels, clipped to the image) / its area.
+    double mean_in(const Box& box_prev) const;
+
+private:
+    const Params& params_;
+    bool use_integral_;
+    std::deque<cv::Mat> history_;  // thresholded diffs, newest last
+    cv::Mat motion_, integral_;
+};
+
+}  // namespace refdet

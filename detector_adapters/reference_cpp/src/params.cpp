@@ -1,0 +1,190 @@
+#include "params.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "presets_embedded.hpp"
+
+namespace refdet {
+namespace {
+
+string location(const string& origin, int line) {
+    return line > 0 ? origin + ":" + std::to_string(line) : origin;
+}
+
+[[noreturn]] void fail(const string& origin, int line, const string& key, const string& msg) {
+    throw ConfigError(location(origin, line) + ": key '" + key + "': " + msg);
+}
+
+string trim(const string& s) {
+    const auto b = s.find_first_not_of(" \t\r");
+    if (b == string::npos) return "";
+    const auto e = s.find_last_not_of(" \t\r");
+    return s.substr(b, e - b + 1);
+}
+
+void parse_value(const string& text, int& out, bool& ok) {
+    char* end = nullptr;
+    errno = 0;
+    const long v = std::strtol(text.c_str(), &end, 10);
+    ok = !text.empty() && *end == '\0' && errno == 0 && v >= -2147483647L && v <= 2147483647L;
+    if (ok) out = static_cast<int>(v);
+}
+
+void parse_value(const string& text, double& out, bool& ok) {
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(text.c_str(), &end);
+    ok = !text.empty() && *end == '\0' && errno == 0 && std::isfinite(v);
+    if (ok) out = v;
+}
+
+void parse_value(const string& text, bool& out, bool& ok) {
+    ok = text == "true" || text == "false";
+    if (ok) out = text == "true";
+}
+
+void parse_value(const string& text, string& out, bool& ok) {
+    ok = !text.empty();
+    if (ok) out = text;
+}
+
+const char* type_hint(const int&) { return "an integer"; }
+const char* type_hint(const double&) { return "a finite number"; }
+const char* type_hint(const bool&) { return "true or false"; }
+const char* type_hint(const string&) { return "a non-empty word"; }
+
+string format_value(int v) { return std::to_string(v); }
+string format_value(bool v) { return v ? "true" : "false"; }
+string format_value(const string& v) { return v; }
+string format_value(double v) {
+    std::ostringstream s;
+    s.imbue(std::locale::classic());
+    s.precision(17);
+    s << v;
+    return s.str();
+}
+
+string known_keys() {
+    string out;
+#define PARAM(type, name, def, doc) out += (out.empty() ? "" : ", ") + string(#name);
+#include "params.def"
+#undef PARAM
+    return out;
+}
+
+// Sets one key; returns false when the key is unknown.
+bool set_key(Params& p, const string& key, const string& value, const string& origin, int line) {
+#define PARAM(type, name, def, doc)                                                    \
+    if (key == #name) {                                                                \
+        bool ok = false;                                                               \
+        parse_value(value, p.name, ok);                                                \
+        if (!ok) fail(origin, line, key, string("expected ") + type_hint(p.name) +     \
+                                             ", got '" + value + "'");                 \
+        return true;                                                                   \
+    }
+#include "params.def"
+#undef PARAM
+    return false;
+}
+
+void require_one_of(const string& origin, const string& key, const string& value,
+                    std::initializer_list<const char*> allowed) {
+    string list;
+    for (const char* a : allowed) {
+        if (value == a) return;
+        list += (list.empty() ? "" : ", ") + string(a);
+    }
+    fail(origin, 0, key, "must be one of " + list + ", got '" + value + "'");
+}
+
+void require(bool condition, const string& origin, const string& key, const string& msg) {
+    if (!condition) fail(origin, 0, key, msg);
+}
+
+}  // namespace
+
+void Params::validate(const string& where) const {
+    require_one_of(where, "dbscan_normalise", dbscan_normalise, {"image", "minmax"});
+    require_one_of(where, "dbscan_metric", dbscan_metric, {"l2", "l1"});
+    require_one_of(where, "kalman_model", kalman_model, {"acceleration", "velocity"});
+    require_one_of(where, "kalman_anchor", kalman_anchor, {"centre", "top_left"});
+    require_one_of(where, "assign_to", assign_to, {"prediction", "last_box"});
+    require_one_of(where, "detrend", detrend, {"linear", "mean"});
+    require_one_of(where, "spectrum", spectrum, {"power", "magnitude"});
+    require_one_of(where, "significance_test", significance_test, {"fisher", "exp_approx"});
+    require(max_features >= 4, where, "max_features", "must be >= 4");
+    require(min_matches >= 4, where, "min_matches", "must be >= 4 (a homography needs 4 matches)");
+    require(lk_window >= 3, where, "lk_window", "must be >= 3");
+    require(lk_levels >= 0, where, "lk_levels", "must be >= 0");
+    require(motion_lowpass_frames >= 1, where, "motion_lowpass_frames", "must be >= 1");
+    require(motion_blur_ksize >= 0, where, "motion_blur_ksize", "must be >= 0");
+    require(motion_cap >= 0 && motion_cap <= 255, where, "motion_cap", "must be in [0, 255]");
+    require(dbscan_eps > 0, where, "dbscan_eps", "must be > 0");
+    require(dbscan_min_points >= 1, where, "dbscan_min_points", "must be >= 1");
+    require(track_timeout_frames >= 0, where, "track_timeout_frames", "must be >= 0");
+    require(window_seconds > 0, where, "window_seconds", "must be > 0");
+    require(significance_alpha > 0 && significance_alpha < 1, where, "significance_alpha",
+            "must be in (0, 1)");
+    require(band_min_hz < band_max_hz, where, "band_min_hz", "must be < band_max_hz");
+}
+
+string Params::dump() const {
+    string out;
+#define PARAM(type, name, def, doc) out += string(#name) + " = " + format_value(name) + "\n";
+#include "params.def"
+#undef PARAM
+    return out;
+}
+
+void apply_config_text(Params& params, const string& text, const string& origin) {
+    std::istringstream in(text);
+    string raw;
+    int line = 0;
+    while (std::getline(in, raw)) {
+        ++line;
+        const string content = trim(raw.substr(0, raw.find('#')));
+        if (content.empty()) continue;
+        const auto eq = content.find('=');
+        if (eq == string::npos)
+            throw ConfigError(location(origin, line) + ": expected 'key = value', got '" +
+                              content + "'");
+        const string key = trim(content.substr(0, eq));
+        const string value = trim(content.substr(eq + 1));
+        if (!set_key(params, key, value, origin, line))
+            fail(origin, line, key, "unknown key (known keys: " + known_keys() + ")");
+    }
+    params.validate(origin);
+}
+
+void apply_config_file(Params& params, const string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw ConfigError(path + ": cannot read config file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    apply_config_text(params, text.str(), path);
+}
+
+void apply_preset(Params& params, const string& name) {
+    for (const auto& preset : embedded_presets())
+        if (preset.name == name) return apply_config_text(params, preset.text, "preset:" + name);
+    string list;
+    for (const auto& n : preset_names()) list += (list.empty() ? "" : ", ") + n;
+    throw ConfigError("--preset: unknown preset '" + name + "' (known: " + list + ")");
+}
+
+void apply_setting(Params& params, const string& assignment) {
+    apply_config_text(params, assignment, "--set");
+}
+
+std::vector<string> preset_names() {
+    std::vector<string> names;
+    for (const auto& preset : embedded_presets()) names.push_back(preset.name);
+    return names;
+}
+
+}  // namespace refdet

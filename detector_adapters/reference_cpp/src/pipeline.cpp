@@ -1,0 +1,103 @@
+#include "pipeline.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <opencv2/imgproc.hpp>
+
+namespace refdet {
+namespace {
+
+class StageClock {
+public:
+    StageClock() : last_(std::chrono::steady_clock::now()) {}
+    // Milliseconds since the previous lap (or construction).
+    double lap() {
+        const auto now = std::chrono::steady_clock::now();
+        const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
+        last_ = now;
+        return ms;
+    }
+
+private:
+    std::chrono::steady_clock::time_point last_;
+};
+
+int window_for(const Params& p, double fps) {
+    return std::max(8, static_cast<int>(std::lround(p.window_seconds * fps)));
+}
+
+}  // namespace
+
+Pipeline::Pipeline(const Params& params, double fps, PathOptions path)
+    : params_(params),
+      fps_(fps),
+      window_(window_for(params_, fps)),
+      features_(params_, !path.reference),
+      ego_motion_(params_),
+      motion_image_(params_, !path.reference),
+      salient_(params_, path.reference),
+      tracks_(params_, window_),
+      classifier_(params_, fps, window_, path.reference),
+      ring_(window_) {}
+
+void Pipeline::reset_history() {
+    tracks_.clear();
+    ring_.clear();
+    motion_image_.reset();
+}
+
+FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
+    FrameResult out;
+    StageClock clock;
+    cv::Mat grey;
+    if (bgr.channels() == 1) grey = bgr.clone();
+    else cv::cvtColor(bgr, grey, bgr.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);
+    out.times.preprocess = clock.lap();
+
+    const FeatureMatches matches = features_.track(grey);
+    out.times.features = clock.lap();
+
+    const bool first = !prev_index_.has_value();
+    const double dt = first ? 0.0 : (index - *prev_index_) / fps_;
+    cv::Mat prev_grey = prev_grey_;
+    prev_grey_ = grey;
+    prev_index_ = index;
+    if (first) {
+        out.times.total = out.times.preprocess + out.times.features;
+        return out;
+    }
+
+    std::string failure;
+    const std::optional<EgoMotion> motion = ego_motion_.estimate(matches, failure);
+    out.times.homography = clock.lap();
+    if (!motion) {
+        // The chain of camera motions is broken: tracks and histories cannot be carried over.
+        reset_history();
+        out.skipped = failure;
+        out.times.total = out.times.preprocess + out.times.features + out.times.homography;
+        return out;
+    }
+    ring_.push(motion->t_to_prev);
+
+    motion_image_.update(grey, prev_grey, motion->t_to_prev);
+    out.times.motion_image = clock.lap();
+
+    const std::vector<Observation> observations = salient_.detect(matches, *motion, motion_image_, grey.size());
+    out.times.salient = clock.lap();
+
+    tracks_.update(observations, motion->t_to_prev, dt, motion_image_);
+    out.times.tracking = clock.lap();
+
+    for (const auto& track : tracks_.tracks())
+        out.tracks.push_back(classifier_.classify(track, tracks_.box_of(track), ring_));
+    std::sort(out.tracks.begin(), out.tracks.end(),
+              [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
+    out.times.periodicity = clock.lap();
+
+    const StageTimes& t = out.times;
+    out.times.total = t.preprocess + t.features + t.homography + t.motion_image + t.salient + t.tracking + t.periodicity;
+    return out;
+}
+
+}  // namespace refdet

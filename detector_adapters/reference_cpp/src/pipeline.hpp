@@ -1,0 +1,62 @@
+// The detector of Fig. 2: one object owning one instance of every stage, fed frames in
+// order. Time advances by (frame index difference) / fps, never by the wall clock.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+#include <opencv2/core.hpp>
+
+#include "ego_motion.hpp"
+#include "feature_tracker.hpp"
+#include "geometry.hpp"
+#include "gesture_classifier.hpp"
+#include "motion_image.hpp"
+#include "params.hpp"
+#include "salient_detector.hpp"
+#include "track_bank.hpp"
+
+namespace refdet {
+
+// Milliseconds per stage for one frame (the rows of the paper's Table V, split finer).
+struct StageTimes {
+    double preprocess = 0, features = 0, homography = 0, motion_image = 0, salient = 0,
+           tracking = 0, periodicity = 0, total = 0;
+};
+
+struct FrameResult {
+    std::vector<TrackReport> tracks;  // ascending id
+    std::string skipped;              // non-empty: the frame was not processed, and why
+    StageTimes times;
+};
+
+struct PathOptions {
+    bool reference = false;  // straightforward implementations instead of the fast ones
+};
+
+class Pipeline {
+public:
+    Pipeline(const Params& params, double fps, PathOptions path);
+    Pipeline(const Pipeline&) = delete;  // the stages hold references to params_
+    Pipeline& operator=(const Pipeline&) = delete;
+    // `bgr`: an 8-bit 1-, 3- or 4-channel frame; `index`: its position in the input.
+    FrameResult process(const cv::Mat& bgr, int index);
+    int window() const { return window_; }
+
+private:
+    void reset_history();
+
+    Params params_;
+    double fps_;
+    int window_;
+    FeatureTracker features_;
+    EgoMotionEstimator ego_motion_;
+    MotionImage motion_image_;
+    SalientDetector salient_;
+    TrackBank tracks_;
+    GestureClassifier classifier_;
+    HomographyRing ring_;
+    cv::Mat prev_grey_;
+    std::optional<int> prev_index_;
+};
+
+}  // namespace refdet

@@ -1,0 +1,77 @@
+#include "salient_detector.hpp"
+
+#include <algorithm>
+
+#include "dbscan.hpp"
+
+namespace refdet {
+
+SalientDetector::SalientDetector(const Params& params, bool brute_force)
+    : params_(params), brute_force_(brute_force) {}
+
+std::vector<cv::Point2d> SalientDetector::normalised(const std::vector<cv::Point2f>& pts,
+                                                     cv::Size frame) const {
+    double x_min = 0, y_min = 0, x_range = frame.width, y_range = frame.height;
+    if (params_.dbscan_normalise == "minmax" && !pts.empty()) {
+        double x_max = pts[0].x, y_max = pts[0].y;
+        x_min = pts[0].x;
+        y_min = pts[0].y;
+        for (const auto& p : pts) {
+            x_min = std::min<double>(x_min, p.x);
+            y_min = std::min<double>(y_min, p.y);
+            x_max = std::max<double>(x_max, p.x);
+            y_max = std::max<double>(y_max, p.y);
+        }
+        x_range = x_max > x_min ? x_max - x_min : 1.0;
+        y_range = y_max > y_min ? y_max - y_min : 1.0;
+    }
+    std::vector<cv::Point2d> out;
+    out.reserve(pts.size());
+    for (const auto& p : pts) out.emplace_back((p.x - x_min) / x_range, (p.y - y_min) / y_range);
+    return out;
+}
+
+bool SalientDetector::keep(const Box& b, double mean_motion) const {
+    return b.width() >= params_.box_min_w && b.height() >= params_.box_min_h &&
+           b.width() <= params_.box_max_w && b.height() <= params_.box_max_h &&
+           mean_motion >= params_.box_min_mean_motion;
+}
+
+std::vector<Observation> SalientDetector::detect(const FeatureMatches& matches, const EgoMotion& motion,
+                                                 const MotionImage& d, cv::Size frame) const {
+    std::vector<cv::Point2f> points;
+    for (size_t i = 0; i < matches.cur.size(); ++i)
+        if (!params_.cluster_outliers_only || !motion.inlier[i]) points.push_back(matches.cur[i]);
+
+    DbscanOptions options;
+    options.eps = params_.dbscan_eps;
+    options.min_points = params_.dbscan_min_points;
+    options.metric = params_.dbscan_metric == "l1" ? Metric::L1 : Metric::L2;
+    options.use_grid = !brute_force_;
+    const std::vector<int> label = dbscan(normalised(points, frame), options);
+    const int clusters = label.empty() ? 0 : *std::max_element(label.begin(), label.end()) + 1;
+
+    std::vector<Box> boxes(clusters, Box{1e300, 1e300, -1e300, -1e300});
+    std::vector<int> members(clusters, 0);
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (label[i] == kNoise) continue;
+        const cv::Point2d p(points[i].x, points[i].y);
+        if (d.at(apply_homography(motion.t_to_prev, p)) <= params_.member_min_motion) continue;
+        Box& b = boxes[label[i]];
+        b = {std::min(b.x0, p.x), std::min(b.y0, p.y), std::max(b.x1, p.x), std::max(b.y1, p.y)};
+        ++members[label[i]];
+    }
+    std::vector<Observation> out;
+    for (int c = 0; c < clusters; ++c) {
+        if (members[c] == 0) continue;
+        Box b = boxes[c];
+        const double grow_w = b.width() * params_.box_inflate_w / 2, grow_h = b.height() * params_.box_inflate_h / 2;
+        b = {std::max(0.0, b.x0 - grow_w), std::max(0.0, b.y0 - grow_h),
+             std::min<double>(frame.width, b.x1 + grow_w), std::min<double>(frame.height, b.y1 + grow_h)};
+        const double mean_motion = d.mean_in(apply_homography(motion.t_to_prev, b));
+        if (keep(b, mean_motion)) out.push_back({b, mean_motion});
+    }
+    return out;
+}
+
+}  // namespace refdet
