@@ -39,10 +39,10 @@ from generator.spec_errors import SpecDocument, SpecError, load_yaml
 REPO_ROOT = Path(__file__).resolve().parent.parent
 SUITES_DIR = REPO_ROOT / "scenes" / "suites"
 CLIP_ID_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,127}$")
-SUITE_KEYS = {"name", "description", "preset", "clips", "paper"}
+SUITE_KEYS = {"name", "description", "preset", "clips", "paper", "definitions"}  # definitions: YAML anchors only
 CLIP_KEYS = {"id", "scene", "overrides", "tags"}
 SWEEP_KEYS = {"scene", "id", "overrides", "tags", "axes"}
-AXIS_KEYS = {"key", "values"}
+AXIS_KEYS = {"key", "values"}  # no key: each value is a mapping of overrides, merged
 
 Resolver = Callable[..., dict]
 
@@ -241,7 +241,10 @@ def _expand_sweep(doc: SpecDocument, where: tuple, sweep: Any, base: Path) -> li
             raise doc.error(where + ("id",), f"expands to {clip_id!r}, which is not a valid clip id")
         overrides = json.loads(json.dumps(common))
         for name, value in point.items():
-            _set_dotted(overrides, axes[name][0], value)
+            if axes[name][0] is None:
+                overrides = _deep_merge(overrides, value)
+            else:
+                _set_dotted(overrides, axes[name][0], value)
         clips.append({
             "id": clip_id, "path": where, "scene": scene, "overrides": overrides,
             "tags": {**tags, **labels},
@@ -264,11 +267,12 @@ def _axes(doc: SpecDocument, where: tuple, axes: Any) -> dict[str, tuple[str, li
             raise doc.error(here, "axis names are identifiers (letters, digits, '_')")
         if not isinstance(axis, dict):
             raise doc.error(here, "must be a mapping with 'key' and 'values'")
-        _check_mapping(doc, here, AXIS_KEYS, required=AXIS_KEYS)
-        key, values = axis["key"], axis["values"]
-        if not isinstance(key, str) or not key:
-            raise doc.error(here + ("key",), "must be a dotted scene key such as 'flight.altitude_m'")
-        _split_dotted(doc, here + ("key",), key)
+        _check_mapping(doc, here, AXIS_KEYS, required={"values"})
+        key, values = axis.get("key"), axis["values"]
+        if key is not None:
+            if not isinstance(key, str) or not key:
+                raise doc.error(here + ("key",), "must be a dotted scene key such as 'flight.altitude_m'")
+            _split_dotted(doc, here + ("key",), key)
         if isinstance(values, dict) and values:
             labelled = [(str(label), value) for label, value in values.items()]
         elif isinstance(values, list) and values:
@@ -277,6 +281,10 @@ def _axes(doc: SpecDocument, where: tuple, axes: Any) -> dict[str, tuple[str, li
             raise doc.error(here + ("values",), "must be a non-empty list, or a mapping label -> value")
         if len({canonical_json(v) for _, v in labelled}) != len(labelled):
             raise doc.error(here + ("values",), "lists a value twice")
+        if key is None:
+            if not isinstance(values, dict):
+                raise doc.error(here + ("values",), "an axis without 'key' needs a mapping label -> overrides")
+            labelled = [(label, _overrides(doc, here + ("values", label), value)) for label, value in labelled]
         out[name] = (key, labelled)
     return out
 
@@ -294,6 +302,15 @@ def _split_dotted(doc: SpecDocument, where: tuple, key: str) -> list[str]:
     if any(not re.match(r"^[A-Za-z_][A-Za-z0-9_]*$", part) for part in parts):
         raise doc.error(where, f"{key!r} is not a dotted key of names (such as 'flight.altitude_m')")
     return parts
+
+
+def _deep_merge(base: dict, extra: dict) -> dict:
+    """Mappings merge key by key; any other value (lists too) replaces."""
+    out = dict(base)
+    for key, value in extra.items():
+        out[key] = _deep_merge(out[key], value) if isinstance(value, dict) and isinstance(out.get(key), dict) \
+            else json.loads(json.dumps(value))
+    return out
 
 
 def _set_dotted(target: dict, key: str, value: Any) -> None:

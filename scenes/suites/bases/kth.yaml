@@ -1,0 +1,15 @@
+# KTH analogue (paper Sec. IV-A): a static camera at person height, a plain homogeneous
+# background, 160x120 at 25 fps. The person stands 5 m in front of the camera.
+seed: 1
+duration: 6.0
+camera: {sensor: custom, resolution: [160, 120], hfov_deg: 40, fps: 25, gimbal_pitch_deg: -20}
+flight: {mode: hover, a: [0.0, -5.0], altitude_m: 1.8, heading_deg: 90}
+world:
+  extent_m: [300, 300]
+  ground: {kind: dry_grass, detail: 0.1, contrast: 0.25}
+  wind: {strength: 0.0}
+light: {preset: overcast}
+shake: {level: none}
+sensor: {noise_sigma: 1.0}
+actors:
+  - {id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90}

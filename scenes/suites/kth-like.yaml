@@ -1,0 +1,60 @@
+# KTH analogue at the paper's size: 25 actors x 4 scenarios x wave, walk, run = 300 clips of 20 s (Tables II, III: 100 clips per action).
+# KTH (paper Sec. IV-A): static camera, homogeneous background, 160x120 at 25 fps, four
+# scenarios: plain (s1), scale change (s2: here the camera moves towards and away from
+# the person), other clothes (s3), light change (s4). An "actor" is a seed: it draws the
+# person's body and outfit.
+name: kth-like
+description: "KTH analogue at the paper's size: 25 actors x 4 scenarios x wave, walk, run = 300 clips of 20 s (Tables II, III: 100 clips per action)"
+preset: draft
+paper: {table: "II, III", dataset: KTH, clips_per_action: 100, detection_rate: 0.78,
+        fdr_wave: 0.0, miss_rate: 0.22, fdr_walk: 0.13, fdr_run: 0.0}
+definitions:
+  clothes: &clothes
+    upper: {colour: [0.75, 0.12, 0.1], pattern: stripes, colour2: [0.95, 0.95, 0.9], length: long}
+    lower: {colour: [0.12, 0.12, 0.3], length: long}
+    headwear: {kind: cap, colour: [0.9, 0.9, 0.2]}
+  scale: &scale {flight: {mode: legs, a: [0.0, -7.5], b: [0.0, -4.0], speed_mps: 0.7, accel_mps2: 0.5, hover_s: 0.5}}
+  light: &light {light: {preset: late_afternoon}, camera: {exposure_ev: -0.7}}
+  wave: &wave {id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90}
+  walk: &walk {id: 1, action: walk, path: [[-3.0, 0.5], [3.0, 0.5]]}
+  run: &run {id: 1, action: run, path: [[-4.0, 0.8], [4.0, 0.8]]}
+clips:
+  - sweep:
+      scene: bases/kth.yaml
+      id: "kth-wave-{scenario}-a{actor}"
+      tags: {action: wave_both}
+      overrides: {duration: 20.0, actors: [*wave]}
+      axes:
+        scenario:
+          values:
+            plain: {}
+            scale: *scale
+            clothes: {actors: [{id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90, body: *clothes}]}
+            light: *light
+        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25]}
+  - sweep:
+      scene: bases/kth.yaml
+      id: "kth-walk-{scenario}-a{actor}"
+      tags: {action: walk}
+      overrides: {duration: 20.0, actors: [*walk]}
+      axes:
+        scenario:
+          values:
+            plain: {}
+            scale: *scale
+            clothes: {actors: [{id: 1, action: walk, path: [[-3.0, 0.5], [3.0, 0.5]], body: *clothes}]}
+            light: *light
+        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25]}
+  - sweep:
+      scene: bases/kth.yaml
+      id: "kth-run-{scenario}-a{actor}"
+      tags: {action: run}
+      overrides: {duration: 20.0, actors: [*run]}
+      axes:
+        scenario:
+          values:
+            plain: {}
+            scale: *scale
+            clothes: {actors: [{id: 1, action: run, path: [[-4.0, 0.8], [4.0, 0.8]], body: *clothes}]}
+            light: *light
+        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25]}
