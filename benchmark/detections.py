@@ -6,7 +6,8 @@ Two kinds of problem, treated differently (docs/metrics.md, "Malformed output"):
   a flag not a boolean) is fatal: `MalformedOutput`, and the clip is an error;
 - values the scorer cannot use are dropped and counted in `warnings`: a box with a
   non-finite coordinate (NaN, Infinity, null) or without positive area; a frame index
-  outside the clip; a duplicate frame (the first line for an index wins); a line whose
+  outside the clip; a duplicate frame (the first line for an index wins; the boxes of
+  lines that are not kept are not counted as dropped boxes); a line whose
   frame comes before one already seen (kept, counted as out of order); frames with no
   line at all (scored as frames without tracks).
 """
@@ -107,7 +108,8 @@ def parse_lines(lines, num_frames: int) -> Detections:
         raw_tracks = record.get("tracks")
         if not isinstance(raw_tracks, list):
             raise MalformedOutput(f"{where}: key 'tracks' must be a list, got {raw_tracks!r}")
-        tracks = tuple(t for t in (_track(r, f"{where} tracks[{i}]", out) for i, r in enumerate(raw_tracks)) if t)
+        dropped = Detections(frames=[], total_ms=[])  # value warnings count only for lines that are kept
+        tracks = tuple(t for t in (_track(r, f"{where} tracks[{i}]", dropped) for i, r in enumerate(raw_tracks)) if t)
         if not 0 <= frame < num_frames:
             out.warn("frames_out_of_range")
             continue
@@ -118,6 +120,8 @@ def parse_lines(lines, num_frames: int) -> Detections:
             out.warn("out_of_order_frames")
         latest = max(latest, frame)
         seen[frame] = True
+        for kind, count in dropped.warnings.items():
+            out.warn(kind, count)
         out.frames[frame] = tracks
         timings = record.get("timings_ms")
         if isinstance(timings, dict) and _is_number(timings.get("total")) and math.isfinite(timings["total"]):

@@ -1,0 +1,201 @@
+"""Adapters as processes: registry, YAML registration, and failures that cost one clip only."""
+import json
+import os
+import sys
+import textwrap
+import time
+from importlib.metadata import EntryPoint
+
+import pytest
+
+from benchmark.cli import main as wavebench
+from benchmark.results import load_clip_results
+from detector_adapters.registry import GROUP, AdapterError, Registry, load_registration
+from generator.spec_errors import SpecError
+from handmade_clips import Figure, write_clip
+
+FPS = 15.0
+
+
+@pytest.fixture(scope="module")
+def clip_folder(tmp_path_factory):
+    root = tmp_path_factory.mktemp("suite") / "mini"
+    root.mkdir()
+    write_clip(root, "wave-a", [Figure(1, "wave_both", 80, 90)], num_frames=20, fps=FPS,
+               conditions={"altitude_m": 10.0, "light": "sunny", "shake": "low", "distractors": "none"})
+    write_clip(root, "wave-b", [Figure(1, "wave_both", 60, 100, height=30)], num_frames=20, fps=FPS,
+               conditions={"altitude_m": 15.0, "light": "overcast", "shake": "low", "distractors": "none"})
+    write_clip(root, "walk", [Figure(2, "walk", 20, 90, vx=2.0)], num_frames=20, fps=FPS,
+               conditions={"altitude_m": 10.0, "light": "sunny", "shake": "low", "distractors": "walkers"})
+    return root
+
+
+def script_adapter(tmp_path, name, body, timeout_s=None):
+    """A Python script speaking the protocol, registered by a YAML file; returns the YAML path."""
+    script = tmp_path / f"{name}.py"
+    script.write_text("import argparse, json, os, signal, sys, time, subprocess\n"
+                      "from pathlib import Path\n"
+                      "p = argparse.ArgumentParser(); p.add_argument('--frames'); p.add_argument('--fps', type=float)\n"
+                      "args = p.parse_args(); frames = sorted(Path(args.frames).glob('*.png'))\n"
+                      + textwrap.dedent(body))
+    yaml = tmp_path / f"{name}.yaml"
+    extra = f"timeout_s: {timeout_s}\n" if timeout_s else ""
+    yaml.write_text(f"name: {name}\nversion: '0.{len(name)}'\ncommand: ['{sys.executable}', '{{here}}/{name}.py']\n"
+                    f"env: {{PID_FILE: '{tmp_path}/{name}.pids'}}\n{extra}")
+    return yaml
+
+
+KILLED = """
+for i, _ in enumerate(frames):
+    print(json.dumps({"frame": i, "tracks": []}), flush=True)
+    if i == 5:
+        os.kill(os.getpid(), signal.SIGKILL)
+"""
+GARBAGE = """
+print(json.dumps({"frame": 0, "tracks": []}))
+print("\\x00\\x01 this is not json {")
+"""
+HANGS = """
+child = subprocess.Popen([sys.executable, "-c", "import time; time.sleep(1000)"])
+Path(os.environ["PID_FILE"]).open("a").write(f"{os.getpid()} {child.pid}\\n")
+print(json.dumps({"frame": 0, "tracks": []}), flush=True)
+time.sleep(1000)
+"""
+
+
+def alive(pid):
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    with open(f"/proc/{pid}/stat") as stat:  # a zombie is dead
+        return stat.read().split()[2] != "Z"
+
+
+def test_killed_garbage_and_hanging_adapters_cost_their_clips_only(tmp_path, clip_folder, capsys):
+    killed = script_adapter(tmp_path, "killed", KILLED)
+    garbage = script_adapter(tmp_path, "garbage", GARBAGE)
+    hangs = script_adapter(tmp_path, "hangs", HANGS, timeout_s=1.5)
+    started = time.monotonic()
+    code = wavebench(["run", "--clips", str(clip_folder), "--results", str(tmp_path / "results"),
+                      "--adapters", f"oracle,{killed},{garbage},{hangs},null"])
+    elapsed = time.monotonic() - started
+    assert code == 0
+    assert elapsed < 30
+    results = {(r["adapter"], r["clip_id"]): r for r in load_clip_results(tmp_path / "results" / "mini")}
+    assert len(results) == 5 * 3
+    for clip in ("wave-a", "wave-b", "walk"):
+        assert results[("killed", clip)]["status"] == "crashed"
+        assert "killed by SIGKILL after 6 of 20 lines" in results[("killed", clip)]["reason"]
+        assert results[("garbage", clip)]["status"] == "malformed"
+        assert "stdout line 2: not valid JSON" in results[("garbage", clip)]["reason"]
+        assert results[("hangs", clip)]["status"] == "timeout"
+        assert "no exit after 1.5 s" in results[("hangs", clip)]["reason"]
+        for name in ("killed", "garbage", "hangs"):
+            assert results[(name, clip)]["score"]["outcome"] == "error"
+        assert results[("oracle", clip)]["status"] == results[("null", clip)]["status"] == "ok"
+    for line in (tmp_path / "hangs.pids").read_text().split("\n")[:-1]:
+        assert not any(alive(int(pid)) for pid in line.split())  # the whole process group was killed
+    board = json.loads((tmp_path / "results" / "mini" / "leaderboard.json").read_text())
+    rows = {row["adapter"]: row for row in board["rows"]}
+    assert rows["oracle"]["metrics"]["dr"] == 1.0 and rows["oracle"]["metrics"]["errors"] == 0
+    assert rows["killed"]["metrics"]["dr"] == 0.0 and rows["killed"]["metrics"]["mr"] == 1.0
+    assert rows["hangs"]["metrics"]["errors"] == 3 and len(rows["hangs"]["failures"]) == 3
+    assert rows["garbage"]["adapter_version"] == ["0.7"]
+    err = capsys.readouterr().err
+    assert "failed: killed on wave-a: crashed: killed by SIGKILL" in err
+    assert "failed: hangs on walk: timeout" in err
+
+
+ADVERSARIAL = """
+# Reads the truth (like the oracle) to place its boxes exactly where the protocol is tested.
+ann = json.loads((Path(args.frames).parent / "annotations.json").read_text())
+clip = ann["clip_id"]
+lines = []
+for frame in ann["frames"]:
+    i, people = frame["index"], frame["persons"]
+    u = people[0]["box_upper"]
+    if clip == "wave-a":    # NaN and inverted boxes, then a correct box from frame 10, each line twice
+        tracks = [{"box": [u[0], u[1], u[2], u[3]], "periodic": True, "stationary": True}] if i >= 10 else \\
+                 [{"box": [float("nan"), 0, 1, 1], "periodic": True, "stationary": True},
+                  {"box": [u[2], u[1], u[0], u[3]], "periodic": True, "stationary": True}]
+        lines += [{"frame": i, "tracks": tracks}] * 2
+    elif clip == "wave-b":  # moving boxes on the body, and a stationary one off it, frames backwards
+        lines.insert(0, {"frame": i, "tracks": [{"box": u, "periodic": True, "stationary": False},
+                                                {"box": [-30, -30, -2, -2], "periodic": True, "stationary": True}]})
+    else:                   # the walker: stationary periodic box on it in every other frame
+        b = people[0]["box_visible"]
+        lines.append({"frame": i, "tracks": [{"box": b, "periodic": True, "stationary": True}] if i % 2 else []})
+for record in lines:
+    print(json.dumps(record))
+"""
+
+
+def test_adversarial_adapter_is_scored_as_the_protocol_says(tmp_path, clip_folder):
+    adversarial = script_adapter(tmp_path, "adversarial", ADVERSARIAL)
+    assert wavebench(["run", "--clips", str(clip_folder), "--results", str(tmp_path / "r"),
+                      "--adapters", str(adversarial)]) == 0
+    results = {r["clip_id"]: r for r in load_clip_results(tmp_path / "r" / "mini")}
+    a, b, w = results["wave-a"], results["wave-b"], results["walk"]
+    assert a["status"] == "ok" and a["score"]["outcome"] == "correct"
+    assert a["score"]["time_to_detection_s"] == pytest.approx(10 / FPS)
+    assert a["warnings"] == {"duplicate_frames": 20, "non_finite_boxes": 10, "empty_or_inverted_boxes": 10}
+    assert b["score"]["outcome"] == "false_positive" and b["score"]["false_alarms"] == 1
+    assert b["warnings"] == {"out_of_order_frames": 19}
+    assert w["score"]["outcome"] == "false_detection" and w["score"]["false_alarms"] == 10
+    row = json.loads((tmp_path / "r" / "mini" / "leaderboard.json").read_text())["rows"][0]
+    m = row["metrics"]
+    assert (m["dr"], m["fdr"], m["mr"]) == (0.5, 0.5, 0.0)
+    assert m["table3"]["walk"]["fdr"] == 1.0
+    assert m["false_alarms_per_min"] == pytest.approx(11 / (60 / FPS / 60))
+    assert row["breakdown"]["altitude_m"]["10"]["dr"] == 1.0 and row["breakdown"]["altitude_m"]["15"]["dr"] == 0.0
+
+
+def test_registry_lists_known_names_and_checks_the_base_class(tmp_path):
+    registry = Registry()
+    with pytest.raises(AdapterError) as info:
+        registry.get("orcale")
+    assert "unknown adapter 'orcale'" in str(info.value)
+    assert "oracle" in str(info.value) and "mog2_periodic" in str(info.value)
+    registry._entry_points["not_an_adapter"] = EntryPoint("not_an_adapter", "collections:OrderedDict", GROUP)
+    with pytest.raises(AdapterError, match="not a subclass of detector_adapters.base.Adapter"):
+        registry.get("not_an_adapter")
+    registry._entry_points["missing"] = EntryPoint("missing", "no_such_module:Thing", GROUP)
+    with pytest.raises(AdapterError, match="cannot be loaded: ModuleNotFoundError"):
+        registry.get("missing")
+    assert registry.get("oracle").uses_ground_truth and not registry.get("null").uses_ground_truth
+
+
+def test_yaml_registration_errors_name_file_line_and_key(tmp_path):
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: mine\ncommand: [./det]\ntimeout: 5\n")
+    with pytest.raises(SpecError) as info:
+        load_registration(bad)
+    assert (info.value.line, info.value.key) == (3, "timeout")
+    bad.write_text("name: mine\ncommand: [./det]\ntimeout_s: -1\n")
+    with pytest.raises(SpecError, match="bad.yaml:3: key 'timeout_s'"):
+        load_registration(bad)
+    bad.write_text("name: oracle\ncommand: ./det --fast\n")
+    with pytest.raises(SpecError, match="already registered"):
+        Registry([bad])
+    good = tmp_path / "good.yaml"
+    good.write_text("name: mine\ncommand: '{here}/det --config \"a b.ini\"'\n")
+    adapter = load_registration(good)
+    assert adapter.command(tmp_path / "frames", 25) == [f"{tmp_path}/det", "--config", "a b.ini",
+                                                         "--frames", str(tmp_path / "frames"), "--fps", "25.0"]
+    good.write_text("name: mine\ncommand: [det, '--in={frames}', '--rate', '{fps}']\n")
+    assert load_registration(good).command(tmp_path, 30.0) == ["det", f"--in={tmp_path}", "--rate", "30.0"]
+
+
+def test_unknown_adapter_on_the_command_line_exits_non_zero(tmp_path, clip_folder, capsys):
+    assert wavebench(["run", "--clips", str(clip_folder), "--results", str(tmp_path), "--adapters", "nope"]) == 2
+    assert "known adapters:" in capsys.readouterr().err
+    assert not (tmp_path / "mini").exists()
+
+
+def test_python_adapter_process_writes_one_line_per_frame(clip_folder):
+    from benchmark.runner import run_clip
+    record = run_clip(Registry().get("oracle"), clip_folder / "wave-a" / "frames", FPS, 20)
+    assert record.ok and record.stdout_lines == 20 and record.detections.warnings == {}
+    assert all(len(tracks) == 1 and tracks[0].is_signal for tracks in record.detections.frames)
+    assert all(ms is not None for ms in record.detections.total_ms)
