@@ -165,8 +165,9 @@ class People:
 
     def __init__(self, resolved: dict):
         self.fps = scene_fps(resolved)
-        self.collection = bpy.data.collections.new("people")
-        bpy.context.scene.collection.children.link(self.collection)
+        # Linked to the scene's master collection itself: the renderer's ground-truth scene
+        # shares exactly the objects found there.
+        self.collection = bpy.context.scene.collection
         self.people = [Person(a, self.collection) for a in resolved.get("actors") or []]
 
     def pose_frame(self, frame: int) -> None:

@@ -34,6 +34,7 @@ DEFAULT_DURATION_S = 10.0
 DEFAULT_WORLD_HALF = 50.0
 EDGE_MARGIN_M = 0.5
 MAX_PERSON_ID = 999
+MAX_TIME_S = 36000.0
 
 
 def scene_duration(scene: dict) -> float:
@@ -160,7 +161,7 @@ def _check_segment(c: _Checker, seg: dict, spath, duration: float) -> dict:
     out: dict[str, Any] = {"action": name}
     for key in ("start_s", "end_s"):
         if key in seg:
-            out[key] = c.number(seg[key], spath + (key,), 0.0, duration, "a time in seconds")
+            out[key] = c.number(seg[key], spath + (key,), 0.0, MAX_TIME_S, "a time in seconds")
     if "rate_hz" in seg:
         rate = seg["rate_hz"]
         if not isinstance(rate, bool) and isinstance(rate, (int, float)) and rate <= 0:
@@ -207,7 +208,7 @@ def _timeline(c: _Checker, actor: dict, path, duration: float, rng) -> list[dict
         seg.setdefault("start_s", segs[i - 1][0]["end_s"] if i else 0.0)
         if "end_s" not in seg:
             nxt = segs[i + 1][0].get("start_s") if i + 1 < len(segs) else None
-            seg["end_s"] = nxt if nxt is not None else duration
+            seg["end_s"] = nxt if nxt is not None else max(duration, seg["start_s"] + 1.0)
         if seg["end_s"] <= seg["start_s"]:
             c.fail(p + ("end_s",), f"must be after start_s ({seg['start_s']:g} s), got {seg['end_s']:g} s")
         if i and seg["start_s"] < segs[i - 1][0]["end_s"]:
@@ -215,6 +216,7 @@ def _timeline(c: _Checker, actor: dict, path, duration: float, rng) -> list[dict
                                      f"which ends at {segs[i - 1][0]['end_s']:g} s")
     filled: list[dict] = []
     cursor = 0.0
+    segs = [({**seg, "end_s": min(seg["end_s"], duration)}, p) for seg, p in segs if seg["start_s"] < duration]
     for seg, _ in segs:
         if seg["start_s"] > cursor + 1e-9:
             filled.append({"action": "stand", "start_s": cursor, "end_s": seg["start_s"]})
