@@ -1,0 +1,125 @@
+"""The leaderboard page in a real headless chromium (Debian's), driven over the DevTools pipe."""
+import json
+import os
+import shutil
+import subprocess
+
+import pytest
+
+from benchmark.cli import main as wavebench
+from handmade_clips import Figure, write_clip
+
+CHROMIUM = "/usr/bin/chromium"
+PAGE_FACTS = """JSON.stringify({
+  rows: [...document.querySelectorAll('#leaderboard tr')].map(r => [...r.cells].map(c => c.innerText.trim())),
+  images: [...document.images].map(i => ({src: i.getAttribute('src'), complete: i.complete, width: i.naturalWidth})),
+})"""
+
+
+class DevToolsPipe:
+    """Chromium with --remote-debugging-pipe: NUL-terminated JSON messages on fds 3 (in) and 4 (out)."""
+
+    def __init__(self, profile_dir):
+        to_chrome_r, self._to_chrome = os.pipe()
+        self._from_chrome, from_chrome_w = os.pipe()
+
+        def wire_fds():
+            os.dup2(to_chrome_r, 3)
+            os.dup2(from_chrome_w, 4)
+
+        self.process = subprocess.Popen(
+            [CHROMIUM, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+             "--disable-component-update", "--disable-sync", "--no-first-run", f"--user-data-dir={profile_dir}",
+             "--remote-debugging-pipe", "about:blank"],
+            preexec_fn=wire_fds, close_fds=False, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        os.close(to_chrome_r)
+        os.close(from_chrome_w)
+        self._buffer, self._next_id = b"", 0
+
+    def _read_message(self) -> dict:
+        while b"\0" not in self._buffer:
+            chunk = os.read(self._from_chrome, 65536)
+            if not chunk:
+                raise RuntimeError("chromium closed the DevTools pipe")
+            self._buffer += chunk
+        message, self._buffer = self._buffer.split(b"\0", 1)
+        return json.loads(message)
+
+    def call(self, method, session=None, **params) -> dict:
+        self._next_id += 1
+        message = {"id": self._next_id, "method": method, "params": params}
+        if session:
+            message["sessionId"] = session
+        os.write(self._to_chrome, json.dumps(message).encode() + b"\0")
+        while True:
+            reply = self._read_message()
+            if reply.get("id") == self._next_id:
+                if "error" in reply:
+                    raise RuntimeError(f"{method}: {reply['error']}")
+                return reply["result"]
+
+    def wait_event(self, name, session) -> dict:
+        while True:
+            message = self._read_message()
+            if message.get("method") == name and message.get("sessionId") == session:
+                return message
+
+    def page_facts(self, url) -> dict:
+        target = self.call("Target.createTarget", url="about:blank")["targetId"]
+        session = self.call("Target.attachToTarget", targetId=target, flatten=True)["sessionId"]
+        self.call("Page.enable", session)
+        self.call("Page.navigate", session, url=url)
+        self.wait_event("Page.loadEventFired", session)
+        result = self.call("Runtime.evaluate", session, expression=PAGE_FACTS, returnByValue=True)
+        self.call("Target.closeTarget", targetId=target)
+        return json.loads(result["result"]["value"])
+
+    def close(self):
+        try:
+            self.call("Browser.close")
+        except RuntimeError:
+            pass
+        try:
+            self.process.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.process.kill()
+            self.process.wait()
+        os.close(self._to_chrome)
+        os.close(self._from_chrome)
+
+
+@pytest.fixture(scope="module")
+def browser(tmp_path_factory):
+    if not os.access(CHROMIUM, os.X_OK):
+        pytest.fail(f"{CHROMIUM} is missing: scripts/setup.sh installs Debian's chromium")
+    pipe = DevToolsPipe(tmp_path_factory.mktemp("chromium-profile"))
+    yield pipe
+    pipe.close()
+
+
+def test_leaderboard_page_shows_the_table_and_every_image_loads(tmp_path, browser):
+    clips = tmp_path / "page-suite"
+    clips.mkdir()
+    write_clip(clips, "wave", [Figure(1, "wave_both", 80, 90)], num_frames=12, fps=15.0)
+    write_clip(clips, "walk", [Figure(2, "walk", 20, 90, vx=2.0)], num_frames=12, fps=15.0,
+               conditions={"altitude_m": 15.0, "light": "overcast", "shake": "high", "distractors": "walkers"})
+    assert wavebench(["run", "--clips", str(clips), "--results", str(tmp_path / "results"), "--adapters", "oracle,null"]) == 0
+    out = tmp_path / "results" / "page-suite"
+    facts = browser.page_facts((out / "index.html").as_uri())
+    header, *rows = facts["rows"]
+    assert header[:4] == ["adapter", "DR", "FDR", "MR"]
+    by_name = {row[0]: row for row in rows}
+    assert set(by_name) == {"oracle upper bound", "null"}
+    assert by_name["oracle upper bound"][1:4] == ["100.0 %", "0.0 %", "0.0 %"]
+    assert by_name["null"][1] == "0.0 %"
+    sources = {image["src"] for image in facts["images"]}
+    assert {"plots/detection_vs_altitude.png", "plots/time_to_detection.png", "plots/runtime.png",
+            "previews/wave.jpg", "previews/walk.jpg"} <= sources
+    assert all(image["complete"] and image["width"] > 0 for image in facts["images"]), facts["images"]
+
+    # the check can fail: a copy of the page with one image gone shows it as not loaded
+    broken = tmp_path / "broken"
+    shutil.copytree(out, broken)
+    (broken / "previews" / "walk.jpg").unlink()
+    widths = {i["src"]: i["width"] for i in browser.page_facts((broken / "index.html").as_uri())["images"]}
+    assert widths["previews/walk.jpg"] == 0 and widths["previews/wave.jpg"] > 0
