@@ -114,10 +114,10 @@ def render_job(job: RenderJob) -> RenderResult:
 
 
 def _remove_leftovers(out_dir: Path) -> None:
-    """An interrupted render leaves <key>.partial (or a folder without COMPLETE): start it afresh."""
-    for stale in (partial_dir(out_dir), out_dir):
-        if stale.exists():
-            shutil.rmtree(stale)
+    """A clip folder without COMPLETE is never used: remove it. An interrupted render's
+    <key>.partial stays: the renderer resumes it when it was started for the same spec."""
+    if out_dir.exists():
+        shutil.rmtree(out_dir)
 
 
 def peak_rss_mb() -> float:

@@ -192,7 +192,7 @@ def load_suite(name_or_path: str | Path, resolve: Resolver | None = None,
             if clip["id"] in seen:
                 raise doc.error(clip["path"], f"clip id '{clip['id']}' is used twice (first at {seen[clip['id']]})")
             seen[clip["id"]] = clip["source"]
-            clips.append(_resolve_clip(doc, clip, resolve))
+            clips.append(_resolve_clip(doc, clip, resolve, preset))
     return Suite(name=name, path=path, description=str(data.get("description", "")), preset=preset,
                  clips=clips, versions=versions or current_versions(), paper=data.get("paper") or {})
 
@@ -384,8 +384,10 @@ def _check_mapping(doc: SpecDocument, where: tuple, allowed: set, required: set 
             raise doc.error(where, f"missing key '{key}'")
 
 
-def _resolve_clip(doc: SpecDocument, clip: dict, resolve: Resolver) -> SuiteClip:
+def _resolve_clip(doc: SpecDocument, clip: dict, resolve: Resolver, preset: str | None) -> SuiteClip:
     overrides = {"clip_id": clip["id"], **clip["overrides"]}
+    if preset is not None:
+        overrides = _deep_merge({"render": {"preset": preset}}, overrides)  # a clip's own preset wins
     try:
         spec = resolve(clip["scene"], overrides)
     except SpecError as exc:

@@ -36,7 +36,7 @@ def render_scene(scene_path, out_dir, preset=None, overrides=None) -> Path:
         raise RuntimeError(f"stand-in asked to fail for {spec.get('name')}")
     out_dir = Path(out_dir)
     partial = out_dir.with_name(out_dir.name + ".partial")
-    (partial / "frames").mkdir(parents=True)
+    (partial / "frames").mkdir(parents=True, exist_ok=True)
     count = spec["num_frames"]
     value = int(spec.get("brightness", 100))
     for index in range(count):
