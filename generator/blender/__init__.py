@@ -1,0 +1,1 @@
+"""The Blender back-end: the only package that imports bpy. Runs inside the render worker."""

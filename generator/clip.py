@@ -1,0 +1,121 @@
+"""The clip folder (docs/dataset-format.md): resumable partial folders, annotations, COMPLETE.
+
+Plain Python. A clip is rendered into `<clip>.partial/`; the worker fills frames/, exr/
+and gt/ (per-frame ground truth); ``finish_clip`` assembles annotations.json (adding each
+frame's ground-plane homography to the previous frame), the preview video and COMPLETE,
+then renames the folder to `<clip>/`.
+"""
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import shutil
+from pathlib import Path
+
+import cv2
+import numpy as np
+import yaml
+
+from generator import __version__
+from generator.camera import homography_to_prev
+from generator.spec import flight_conditions
+from generator.world import world_ground_truth
+
+FORMAT = "wavebench-clip/1"
+EXR_CHANNELS = {"depth": "Depth.V", "instance_id": "IndexOB.V"}
+BLENDER_VERSION = "5.0.1"
+
+
+def frame_name(index: int) -> str:
+    return f"{index:06d}"
+
+
+def partial_dir(out_dir: Path) -> Path:
+    return out_dir.with_name(out_dir.name + ".partial")
+
+
+def dump_spec(spec: dict) -> str:
+    return yaml.safe_dump(spec, sort_keys=False, default_flow_style=None, width=100)
+
+
+def is_complete(clip: Path) -> bool:
+    return (clip / "COMPLETE").is_file()
+
+
+def prepare_partial(out_dir: Path, spec: dict) -> Path:
+    """The partial folder for `spec`: kept (to resume) when it was started for the same
+    resolved spec, else emptied and restarted."""
+    partial = partial_dir(out_dir)
+    text = dump_spec(spec)
+    spec_file = partial / "scene.resolved.yaml"
+    if partial.exists() and not (spec_file.is_file() and spec_file.read_text() == text):
+        shutil.rmtree(partial)
+    partial.mkdir(parents=True, exist_ok=True)
+    if not spec_file.exists():
+        tmp = partial / "scene.resolved.tmp.yaml"
+        tmp.write_text(text)
+        os.replace(tmp, spec_file)
+    return partial
+
+
+def same_clip(out_dir: Path, spec: dict) -> bool:
+    """True if `out_dir` is a complete clip of exactly this resolved spec."""
+    spec_file = out_dir / "scene.resolved.yaml"
+    return is_complete(out_dir) and spec_file.is_file() and spec_file.read_text() == dump_spec(spec)
+
+
+def assemble_annotations(partial: Path, spec: dict) -> dict:
+    first, end = spec["frames"]
+    width, height = spec["camera"]["resolution"]
+    frames, prev = [], None
+    for index in range(end - first):
+        record = json.loads((partial / "gt" / f"{frame_name(index)}.json").read_text())
+        cam = record["camera"]
+        pose = (np.array(cam["R_wc"]), np.array(cam["t_wc"]))
+        K = np.array(cam["K"])
+        record["H_to_prev"] = None if prev is None else homography_to_prev(K, pose, prev).tolist()
+        frames.append(record)
+        prev = pose
+    meta_file = partial / "gt" / "persons_meta.json"
+    return {
+        "format": FORMAT, "clip_id": spec["clip_id"], "seed": spec["seed"], "fps": spec["camera"]["fps"],
+        "width": width, "height": height, "num_frames": end - first, "first_timeline_frame": first,
+        "generator_version": __version__, "blender_version": BLENDER_VERSION,
+        "conditions": flight_conditions(spec),
+        "world": world_ground_truth(spec),
+        "exr_layers": dict(EXR_CHANNELS),
+        "persons_meta": json.loads(meta_file.read_text()) if meta_file.exists() else [],
+        "frames": frames,
+    }
+
+
+def write_preview(partial: Path, count: int, fps: float) -> None:
+    """preview.mp4 (lossy, for people to look at; never used for scoring)."""
+    first = cv2.imread(str(partial / "frames" / f"{frame_name(0)}.png"))
+    height, width = first.shape[:2]
+    tmp = partial / "preview.tmp.mp4"
+    writer = cv2.VideoWriter(str(tmp), cv2.VideoWriter_fourcc(*"mp4v"), fps, (width, height))
+    if not writer.isOpened():
+        raise OSError(f"cannot write a preview video to {tmp}")
+    for index in range(count):
+        writer.write(cv2.imread(str(partial / "frames" / f"{frame_name(index)}.png")))
+    writer.release()
+    os.replace(tmp, partial / "preview.mp4")
+
+
+def finish_clip(partial: Path, out_dir: Path, spec: dict) -> Path:
+    annotations = assemble_annotations(partial, spec)
+    text = json.dumps(annotations, indent=1)
+    (partial / "annotations.json").write_text(text)
+    if spec["render"]["preview"]:
+        write_preview(partial, annotations["num_frames"], spec["camera"]["fps"])
+    shutil.rmtree(partial / "gt")
+    (partial / "render.log").unlink(missing_ok=True)
+    marker = {"frames": annotations["num_frames"],
+              "annotations_sha256": hashlib.sha256(text.encode()).hexdigest()}
+    (partial / "COMPLETE").write_text(json.dumps(marker) + "\n")
+    if out_dir.exists():
+        shutil.rmtree(out_dir)
+    os.replace(partial, out_dir)
+    return out_dir

@@ -1,0 +1,32 @@
+"""The camera's sensor: exposure, optical blur, read noise, 8-bit quantisation, compression.
+
+Plain Python (numpy, OpenCV). Input is the renderer's linear RGB; output the 8-bit sRGB
+frame stored as PNG. Noise is drawn per frame from the scene seed (stream "sensor").
+"""
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+from generator.seeding import rng_for
+
+
+def srgb_encode(linear: np.ndarray) -> np.ndarray:
+    linear = np.clip(linear, 0.0, 1.0)
+    return np.where(linear <= 0.0031308, 12.92 * linear, 1.055 * np.power(linear, 1 / 2.4) - 0.055)
+
+
+def expose(linear_rgb: np.ndarray, sensor: dict, exposure_ev: float, gain: float, seed: int, frame: int) -> np.ndarray:
+    """(H, W, 3) linear float -> (H, W, 3) uint8 RGB."""
+    image = linear_rgb.astype(np.float32) * np.float32(gain * 2.0**exposure_ev)
+    if sensor["blur_sigma_px"] > 0:
+        image = cv2.GaussianBlur(image, (0, 0), sensor["blur_sigma_px"], borderType=cv2.BORDER_REFLECT)
+    levels = srgb_encode(image) * 255.0
+    if sensor["noise_sigma"] > 0:
+        rng = rng_for(seed, "sensor", frame)
+        levels = levels + rng.standard_normal(levels.shape, dtype=np.float32) * np.float32(sensor["noise_sigma"])
+    out = np.clip(np.rint(levels), 0, 255).astype(np.uint8)
+    if sensor["jpeg_quality"] is not None:
+        ok, data = cv2.imencode(".jpg", out[..., ::-1], [cv2.IMWRITE_JPEG_QUALITY, sensor["jpeg_quality"]])
+        out = cv2.imdecode(data, cv2.IMREAD_COLOR)[..., ::-1]
+    return np.ascontiguousarray(out)

@@ -1,0 +1,315 @@
+"""The scene schema, its defaults, and resolution of a scene YAML into a full spec.
+
+Plain Python (no Blender). ``resolve_scene`` loads a scene file, merges overrides,
+checks every key against ``SCHEMA`` (the one source of defaults, with the presets in
+``generator.presets``), draws every random choice from the scene's seed and returns a
+fully resolved spec: a dict with the same keys as a scene file, every value explicit,
+which ``scene.resolved.yaml`` stores next to the clip. Loading that file again gives
+the same spec (resolution is idempotent), so a clip re-renders exactly.
+"""
+from __future__ import annotations
+
+import copy
+import importlib.util
+import math
+from pathlib import Path
+from typing import Any
+
+from generator import __version__, presets, shake, world
+from generator.camera import camera_pose, intrinsics, image_corner_rays
+from generator.flight import flight_state
+from generator.schema import BOOLEAN, INTEGER, NUMBER, TEXT, VECTOR, Field, ListOf, check
+from generator.seeding import rng_for
+from generator.spec_errors import SpecDocument, SpecError, load_yaml, parse_yaml_text
+
+FORMAT = "wavebench-scene/1"
+
+SWAYING_ITEM = {
+    "position": Field(VECTOR, length=2, nullable=True, help="x, y in metres"),
+    "height_m": Field(NUMBER, min=0.1, max=40, nullable=True),
+    "radius_m": Field(NUMBER, min=0.05, max=15, nullable=True, help="crown (or bush) radius"),
+    "sway_hz": Field(NUMBER, min=0.0, max=5, nullable=True),
+    "sway_amplitude_deg": Field(NUMBER, min=0.0, max=20, nullable=True),
+    "sway_phase": Field(NUMBER, min=-10, max=10, nullable=True),
+    "gust_phase": Field(NUMBER, min=-10, max=10, nullable=True),
+    "shape_seed": Field(INTEGER, min=0, max=2**31 - 1, nullable=True),
+}
+ROCK_ITEM = {
+    "position": Field(VECTOR, length=2, nullable=True),
+    "size_m": Field(NUMBER, min=0.02, max=5, nullable=True),
+    "yaw_deg": Field(NUMBER, min=-360, max=360, nullable=True),
+    "shape_seed": Field(INTEGER, min=0, max=2**31 - 1, nullable=True),
+}
+PATH_ITEM = {
+    "start": Field(VECTOR, length=2, nullable=True),
+    "end": Field(VECTOR, length=2, nullable=True),
+    "width_m": Field(NUMBER, min=0.2, max=10, nullable=True),
+}
+SIDES = ("north", "south", "east", "west")
+
+
+def _vegetation(count: int, height: list, distance: float, spread: float) -> dict:
+    return {
+        "count": Field(INTEGER, count, min=0, max=80),
+        "side": Field(TEXT, "north", choices=SIDES, help="side of the field (north = +y)"),
+        "distance_m": Field(NUMBER, distance, min=0, max=500, help="field centre to the near edge of the band"),
+        "spread_m": Field(NUMBER, spread, min=0, max=200, help="depth of the band"),
+        "length_m": Field(NUMBER, 36.0, min=1, max=1000, help="length of the band along the side"),
+        "height_m": Field(VECTOR, height, length=2, min=0.1, max=40, help="range of heights"),
+        "items": ListOf(SWAYING_ITEM, help="explicit list; when given, count is its length"),
+    }
+
+
+SCHEMA: dict = {
+    "clip_id": Field(TEXT, nullable=True, help="defaults to the scene file's name"),
+    "seed": Field(INTEGER, 0, min=0, max=2**31 - 1),
+    "duration": Field(NUMBER, 3.0, min=0.01, max=3600, help="seconds"),
+    "frames": Field(VECTOR, length=2, min=0, nullable=True, help="[first, end) timeline frames to render"),
+    "world": {
+        "extent_m": Field(VECTOR, [80.0, 80.0], length=2, min=5, max=2000),
+        "ground": {
+            "kind": Field(TEXT, "grass", choices=("grass", "meadow", "dry_grass")),
+            "texel_m": Field(NUMBER, 0.02, min=0.004, max=0.5, help="texture resolution on the ground"),
+            "detail": Field(NUMBER, 1.0, min=0, max=5, help="density of small features (flowers, clover, bare spots)"),
+            "contrast": Field(NUMBER, 1.0, min=0, max=4),
+        },
+        "trees": _vegetation(0, [5.0, 9.0], 5.0, 5.0),
+        "bushes": _vegetation(0, [0.6, 1.6], 3.5, 3.0),
+        "rocks": {
+            "count": Field(INTEGER, 0, min=0, max=500),
+            "radius_m": Field(NUMBER, 12.0, min=0.5, max=1000, help="scattered within this radius of the centre"),
+            "size_m": Field(VECTOR, [0.1, 0.4], length=2, min=0.02, max=5),
+            "items": ListOf(ROCK_ITEM),
+        },
+        "paths": {
+            "count": Field(INTEGER, 0, min=0, max=10),
+            "width_m": Field(NUMBER, 1.2, min=0.2, max=10),
+            "items": ListOf(PATH_ITEM),
+        },
+        "wind": {
+            "strength": Field(NUMBER, 0.5, min=0, max=3, help="0 calm, 1 breezy, 2 strong"),
+            "direction_deg": Field(NUMBER, 0.0, min=-360, max=360, help="direction the wind blows towards"),
+            "gust_strength": Field(NUMBER, 0.3, min=0, max=1, help="relative modulation of the sway amplitude"),
+            "gust_period_s": Field(NUMBER, 8.0, min=0.5, max=600),
+        },
+    },
+    "light": {
+        "preset": Field(TEXT, "sunny", choices=tuple(presets.LIGHT)),
+        "sun_elevation_deg": Field(NUMBER, min=1, max=90, nullable=True),
+        "sun_azimuth_deg": Field(NUMBER, min=-360, max=360, nullable=True),
+        "sun_strength": Field(NUMBER, min=0, max=50, nullable=True),
+        "sun_angle_deg": Field(NUMBER, min=0, max=90, nullable=True, help="angular size: shadow softness"),
+        "sun_colour": Field(VECTOR, length=3, min=0, max=1, nullable=True),
+        "sky_strength": Field(NUMBER, min=0, max=50, nullable=True),
+        "sky_colour": Field(VECTOR, length=3, min=0, max=1, nullable=True),
+    },
+    "camera": {
+        "sensor": Field(TEXT, "firefly_mv", choices=(*presets.SENSORS, "custom")),
+        "resolution": Field(VECTOR, length=2, min=16, max=8192, nullable=True),
+        "fps": Field(NUMBER, 30.0, min=1, max=240),
+        "hfov_deg": Field(NUMBER, min=5, max=150, nullable=True, help="horizontal field of view"),
+        "gimbal_pitch_deg": Field(NUMBER, -60.0, min=-90, max=-5, help="-90 looks straight down"),
+        "exposure_ev": Field(NUMBER, 0.0, min=-6, max=6),
+    },
+    "flight": {
+        "mode": Field(TEXT, "legs", choices=("legs", "waypoints", "hover")),
+        "a": Field(VECTOR, [-5.0, -7.0], length=2, help="legs: first end point (x, y); hover: the spot"),
+        "b": Field(VECTOR, [5.0, -7.0], length=2, help="legs: second end point"),
+        "waypoints": ListOf({"xy": Field(VECTOR, length=2, nullable=True),
+                             "hover_s": Field(NUMBER, 0.0, min=0, max=3600)}),
+        "altitude_m": Field(NUMBER, 12.0, min=1, max=200),
+        "speed_mps": Field(NUMBER, 1.5, min=0.05, max=30),
+        "accel_mps2": Field(NUMBER, 1.0, min=0.05, max=20),
+        "heading_deg": Field(NUMBER, 90.0, min=-360, max=360, help="camera yaw, counter-clockwise from +x"),
+        "hover_s": Field(NUMBER, 1.0, min=0, max=3600, help="legs: hover at each end"),
+        "start_s": Field(NUMBER, 0.0, min=0, max=36000, help="flight time at clip frame 0"),
+    },
+    "shake": {
+        "level": Field(TEXT, "low", choices=tuple(presets.SHAKE)),
+        "gimbal_deg": Field(NUMBER, min=0, max=10, nullable=True),
+        "gimbal_band_hz": Field(VECTOR, length=2, min=0.01, max=120, nullable=True),
+        "vibration_deg": Field(NUMBER, min=0, max=5, nullable=True),
+        "vibration_band_hz": Field(VECTOR, length=2, min=0.01, max=120, nullable=True),
+        "drift_m": Field(NUMBER, min=0, max=5, nullable=True),
+        "drift_band_hz": Field(VECTOR, length=2, min=0.01, max=120, nullable=True),
+        "components": ListOf(shake.COMPONENT, help="explicit sinusoids; when given, the rest is ignored"),
+    },
+    "sensor": {
+        "noise_sigma": Field(NUMBER, 1.5, min=0, max=50, help="Gaussian read noise, 8-bit levels"),
+        "blur_sigma_px": Field(NUMBER, 0.0, min=0, max=10, help="Gaussian optical blur"),
+        "jpeg_quality": Field(INTEGER, min=1, max=100, nullable=True, help="compression artefacts; null: none"),
+    },
+    "render": {
+        "preset": Field(TEXT, "draft", choices=tuple(presets.RENDER)),
+        "samples": Field(INTEGER, min=1, max=4096, nullable=True),
+        "denoise": Field(BOOLEAN, nullable=True),
+        "max_bounces": Field(INTEGER, min=0, max=32, nullable=True),
+        "preview": Field(BOOLEAN, True, help="write preview.mp4"),
+    },
+}
+PLUGIN_KEYS = ("actors",)
+
+
+def merge(base: Any, extra: Any) -> Any:
+    """Deep-merge `extra` into a copy of `base` (dicts merge, anything else replaces)."""
+    if isinstance(base, dict) and isinstance(extra, dict):
+        out = dict(base)
+        for key, value in extra.items():
+            out[key] = merge(base.get(key), value) if key in base else copy.deepcopy(value)
+        return out
+    return copy.deepcopy(extra)
+
+
+def load_scene(scene_path: str | Path, overrides: dict | None = None) -> SpecDocument:
+    doc = load_yaml(scene_path)
+    if not isinstance(doc.data, dict):
+        raise doc.error((), "a scene must be a section of keys (world, light, camera, ...)")
+    if overrides:
+        doc.data = merge(doc.data, overrides)
+    return doc
+
+
+def resolve_scene(scene_path: str | Path, overrides: dict | None = None) -> dict:
+    """The fully resolved spec of a scene file (no Blender); raises SpecError on bad input."""
+    return resolve_document(load_scene(scene_path, overrides))
+
+
+def resolve_text(text: str, file: str = "<text>", overrides: dict | None = None) -> dict:
+    doc = parse_yaml_text(text, file)
+    if overrides:
+        doc.data = merge(doc.data, overrides)
+    return resolve_document(doc)
+
+
+def resolve_document(doc: SpecDocument) -> dict:
+    own = {k: v for k, v in doc.data.items() if k not in PLUGIN_KEYS}
+    spec = check(doc, (), SCHEMA, own)
+    if spec["clip_id"] is None:
+        spec["clip_id"] = Path(doc.file).stem
+    _resolve_camera(doc, spec)
+    _resolve_presets(spec)
+    _resolve_frames(doc, spec)
+    _resolve_render(doc, spec)
+    _check_flight(doc, spec)
+    spec["world"] = world.resolve_world(doc, spec["world"], spec["seed"])
+    spec["shake"]["components"] = shake.resolve_components(spec["shake"], spec["seed"])
+    _check_view_inside_world(doc, spec)
+    spec["actors"] = _resolve_actors(doc, spec)
+    return {"format": FORMAT, "generator_version": __version__, **spec}
+
+
+def _resolve_camera(doc: SpecDocument, spec: dict) -> None:
+    cam = spec["camera"]
+    sensor = presets.SENSORS.get(cam["sensor"])
+    if sensor is None and (cam["resolution"] is None or cam["hfov_deg"] is None):
+        raise doc.error(("camera", "sensor"), "a custom sensor needs camera.resolution and camera.hfov_deg")
+    if cam["resolution"] is None:
+        cam["resolution"] = list(sensor["resolution"])
+    if not all(float(v).is_integer() for v in cam["resolution"]):
+        raise doc.error(("camera", "resolution"), f"must be whole pixel counts, got {cam['resolution']}")
+    cam["resolution"] = [int(v) for v in cam["resolution"]]
+    if cam["hfov_deg"] is None:
+        half_width_mm = sensor["resolution"][0] * sensor["pixel_um"] * 1e-3 / 2
+        cam["hfov_deg"] = math.degrees(2 * math.atan(half_width_mm / sensor["focal_mm"]))
+    if sensor is not None and cam["fps"] > sensor["max_fps"]:
+        raise doc.error(("camera", "fps"), f"the {cam['sensor']} sensor runs at most {sensor['max_fps']:g} fps")
+
+
+def _fill(section: dict, preset: dict) -> None:
+    for key, value in preset.items():
+        if section.get(key) is None:
+            section[key] = copy.deepcopy(value)
+
+
+def _resolve_presets(spec: dict) -> None:
+    _fill(spec["light"], presets.LIGHT[spec["light"]["preset"]])
+    _fill(spec["shake"], presets.SHAKE[spec["shake"]["level"]])
+    render = spec["render"]
+    _fill(render, {k: v for k, v in presets.RENDER[render["preset"]].items() if k != "engine"})
+    render["engine"] = presets.RENDER[render["preset"]]["engine"]
+
+
+def num_frames(spec: dict) -> int:
+    """Frames on the clip's timeline: duration times fps, rounded (at least 1)."""
+    return max(1, round(spec["duration"] * spec["camera"]["fps"]))
+
+
+def _resolve_frames(doc: SpecDocument, spec: dict) -> None:
+    total = num_frames(spec)
+    frames = spec["frames"] or [0, total]
+    if not all(float(v).is_integer() for v in frames):
+        raise doc.error(("frames",), f"must be whole frame numbers, got {frames}")
+    first, end = int(frames[0]), int(frames[1])
+    if not 0 <= first < end <= total:
+        raise doc.error(("frames",), f"must satisfy 0 <= first < end <= {total} (duration x fps), got [{first}, {end}]")
+    spec["frames"] = [first, end]
+
+
+def _resolve_render(doc: SpecDocument, spec: dict) -> None:
+    render = spec["render"]
+    if render["engine"] == "workbench" and render["samples"] not in presets.WORKBENCH_AA:
+        raise doc.error(("render", "samples"), "the draft preset (Workbench) takes anti-aliasing samples "
+                        f"{', '.join(map(str, presets.WORKBENCH_AA))}, got {render['samples']}")
+
+
+def _check_flight(doc: SpecDocument, spec: dict) -> None:
+    flight = spec["flight"]
+    if flight["mode"] == "waypoints":
+        points = flight["waypoints"] or []
+        if len(points) < 2:
+            raise doc.error(("flight", "waypoints"), "waypoints mode needs at least 2 waypoints")
+        for i, point in enumerate(points):
+            if point["xy"] is None:
+                raise doc.error(("flight", "waypoints", i, "xy"), "every waypoint needs xy: [x, y]")
+    elif flight["mode"] == "legs" and flight["a"] == flight["b"]:
+        raise doc.error(("flight", "b"), "legs need two different end points a and b")
+
+
+def _check_view_inside_world(doc: SpecDocument, spec: dict) -> None:
+    """Every image corner must see the ground inside the world, at every frame's pose."""
+    cam = spec["camera"]
+    width, height = cam["resolution"]
+    K = intrinsics(width, height, cam["hfov_deg"])
+    half = [v / 2 for v in spec["world"]["extent_m"]]
+    first, end = spec["frames"]
+    step = max(1, (end - first) // 50)
+    for frame in list(range(first, end, step)) + [end - 1]:
+        R_wc, t_wc = camera_pose(spec, frame)
+        centre, rays = image_corner_rays(K, R_wc, t_wc, width, height)
+        for ray in rays:
+            if ray[2] > -0.02:
+                raise doc.error(("camera", "gimbal_pitch_deg"),
+                                "the camera sees the horizon; pitch the gimbal further down")
+            hit = centre - ray * centre[2] / ray[2]
+            if abs(hit[0]) > half[0] or abs(hit[1]) > half[1]:
+                raise doc.error(("world", "extent_m"), f"the camera sees past the edge of the world at "
+                                f"frame {frame} (ground point {hit[0]:.1f}, {hit[1]:.1f}); enlarge it")
+
+
+def _resolve_actors(doc: SpecDocument, spec: dict) -> list:
+    """Hand `actors:` to the people plug-in (generator.humans.spec) when it is installed."""
+    if "actors" not in doc.data or doc.data["actors"] in (None, []):
+        return []
+    if importlib.util.find_spec("generator.humans") is None or \
+            importlib.util.find_spec("generator.humans.spec") is None:
+        raise doc.error(("actors",), "this installation has no people plug-in (generator.humans.spec)")
+    from generator.humans import spec as humans_spec
+    scene = {**spec, "num_frames": num_frames(spec)}
+    return humans_spec.resolve_actors(doc, ("actors",), scene, rng_for(spec["seed"], "actors"))
+
+
+def flight_conditions(spec: dict) -> dict:
+    """Per-clip conditions for breakdowns (annotations.json `conditions`)."""
+    actions = sorted({a.get("action") for a in spec.get("actors", []) if isinstance(a, dict) and a.get("action")})
+    world_ = spec["world"]
+    distractors = [*(["trees"] if world_["trees"]["count"] else []),
+                   *(["bushes"] if world_["bushes"]["count"] else []),
+                   *[a for a in actions if a != "wave_both"]]
+    return {"altitude_m": spec["flight"]["altitude_m"], "light": spec["light"]["preset"],
+            "shake": spec["shake"]["level"], "distractors": ",".join(distractors) or "none",
+            "sun_elevation_deg": spec["light"]["sun_elevation_deg"],
+            "wind_strength": world_["wind"]["strength"], "render_preset": spec["render"]["preset"]}
+
+
+__all__ = ["SCHEMA", "SpecError", "resolve_scene", "resolve_text", "resolve_document", "num_frames",
+           "flight_conditions", "flight_state"]

@@ -1,0 +1,101 @@
+"""Procedural albedo textures (numpy): seamless grass, leaves, bark, rock and path dirt.
+
+Plain Python. Every texture is a float32 (H, W, 3) array of linear albedo, tileable
+(periodic noise made in the Fourier domain), drawn from an explicit rng. The ground's
+FAST-corner statistics come from here: a soft field of blades and clumps (few corners)
+sprinkled with small high-contrast features (flowers, dark gaps, clover, bare soil) whose
+density `detail` sets, calibrated against real lawn footage (docs/scene-format.md).
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy import fft
+
+GROUND_TILE_M = 40.0                     # the ground texture repeats every ~40 m (or 2048 texels)
+GRASS_COLOURS = {                        # linear albedo: base, bare soil
+    "grass": ([0.075, 0.15, 0.028], [0.17, 0.12, 0.07]),
+    "meadow": ([0.085, 0.155, 0.035], [0.16, 0.12, 0.07]),
+    "dry_grass": ([0.19, 0.17, 0.07], [0.2, 0.14, 0.08]),
+}
+FEATURES_PER_M2 = 0.8                    # small strong features per square metre at detail = 1
+
+
+def periodic_noise(rng: np.random.Generator, size: int, scale_px: float, slope: float = 0.0) -> np.ndarray:
+    """Zero-mean, unit-std tileable noise with features of about `scale_px` pixels.
+
+    A Gaussian low-pass at `scale_px` times an optional power-law (1/f^slope) spectrum."""
+    white = rng.standard_normal((size, size)).astype(np.float32)
+    fy = fft.fftfreq(size).astype(np.float32)[:, None]
+    fx = fft.rfftfreq(size).astype(np.float32)[None, :]
+    radius = np.sqrt(fx * fx + fy * fy)
+    spectrum = np.exp(-0.5 * (radius * scale_px * 2.0) ** 2)
+    if slope:
+        spectrum = spectrum / np.maximum(radius * size, 1.0) ** slope
+    field = fft.irfft2(fft.rfft2(white) * spectrum, s=(size, size)).astype(np.float32)
+    return (field - field.mean()) / (field.std() + 1e-12)
+
+
+def _blob_kernel_ft(size: int, radius_px: float) -> np.ndarray:
+    fy = fft.fftfreq(size)[:, None]
+    fx = fft.rfftfreq(size)[None, :]
+    return np.exp(-2 * (np.pi * radius_px) ** 2 * (fx * fx + fy * fy))
+
+
+def blobs(rng: np.random.Generator, size: int, count: int, radius_px: float) -> np.ndarray:
+    """A tileable field of `count` soft round blobs of about `radius_px`, peak ~1."""
+    impulses = np.zeros((size, size), np.float32)
+    if count:
+        ys, xs = rng.integers(0, size, count), rng.integers(0, size, count)
+        np.add.at(impulses, (ys, xs), rng.uniform(0.7, 1.0, count).astype(np.float32))
+    field = fft.irfft2(fft.rfft2(impulses) * _blob_kernel_ft(size, radius_px), s=(size, size))
+    return np.clip(field * (2 * np.pi * radius_px**2), 0, 1).astype(np.float32)
+
+
+def ground_size(texel_m: float) -> int:
+    """Texels per side of the ground tile: a power of two covering GROUND_TILE_M, 256..2048."""
+    size = 256
+    while size * texel_m < GROUND_TILE_M and size < 2048:
+        size *= 2
+    return size
+
+
+def grass(rng: np.random.Generator, kind: str, texel_m: float, detail: float, contrast: float,
+          size: int) -> np.ndarray:
+    base, soil = (np.array(c, np.float32) for c in GRASS_COLOURS[kind])
+    m = 1.0 / texel_m                                      # texels per metre
+    patches = periodic_noise(rng, size, 1.5 * m, slope=0.5)  # metre-scale lush/dry patches
+    clumps = periodic_noise(rng, size, 0.08 * m)
+    blades = periodic_noise(rng, size, 0.6)
+    hue = periodic_noise(rng, size, 2.5 * m)
+    shade = 1.0 + contrast * (0.12 * patches + 0.08 * clumps + 0.10 * blades)
+    albedo = base[None, None, :] * shade[..., None]
+    albedo[..., 0] *= 1.0 + 0.15 * contrast * hue
+    area_m2 = (size * texel_m) ** 2
+    n = int(FEATURES_PER_M2 * detail * area_m2)
+    features = [  # (share of n, radius in metres, colour (linear albedo), strength)
+        (0.30, 0.012, [0.55, 0.55, 0.5], 1.0),     # white clover flowers
+        (0.15, 0.012, [0.55, 0.45, 0.05], 1.0),    # yellow flowers (dandelions, buttercups)
+        (0.35, 0.02, [0.02, 0.035, 0.01], 0.9),    # dark gaps between clumps
+        (0.15, 0.05, [0.12, 0.2, 0.05], 0.7),      # clover patches
+        (0.05, 0.12, list(soil), 0.8),             # bare soil
+    ]
+    for share, radius_m, colour, strength in features:
+        mask = blobs(rng, size, int(share * n), max(radius_m * m, 0.5)) * strength
+        albedo += mask[..., None] * (np.array(colour, np.float32) - albedo)
+    return np.clip(albedo, 0.0, 1.0)
+
+
+def leaves(rng: np.random.Generator, size: int = 512) -> np.ndarray:
+    """Tree foliage: dark gaps and sunlit leaf clusters (many corners, like real crowns)."""
+    clusters = periodic_noise(rng, size, 3.0)
+    fine = periodic_noise(rng, size, 1.0)
+    value = np.clip(0.5 + 0.35 * clusters + 0.15 * fine, 0, 1)
+    dark, light = np.array([0.01, 0.03, 0.008], np.float32), np.array([0.09, 0.16, 0.035], np.float32)
+    return dark + value[..., None] * (light - dark)
+
+
+def flat_noise(rng: np.random.Generator, colour: list, variation: float, scale_px: float,
+               size: int = 256) -> np.ndarray:
+    """A colour with multiplicative noise (bark, rock, path dirt)."""
+    noise = 0.6 * periodic_noise(rng, size, scale_px) + 0.4 * periodic_noise(rng, size, scale_px / 4)
+    return np.clip(np.array(colour, np.float32) * (1 + variation * noise[..., None]), 0, 1)

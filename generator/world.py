@@ -1,0 +1,147 @@
+"""Drawing the field's contents from the seed: trees, bushes, rocks and paths.
+
+Plain Python. Each kind gets its own random stream, and each item's missing values are
+drawn in a fixed order, so an explicit item list (as in scene.resolved.yaml) resolves to
+itself. World frame: metres, z up, the field centred on the origin; "north" is +y.
+"""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from generator.seeding import rng_for
+from generator.spec_errors import SpecDocument
+
+# Instance ids (object pass indices in the EXR's IndexOB channel); 1..999 are people's.
+ID_SKY, ID_GROUND, ID_PATHS, ID_ROCKS, ID_TREES, ID_BUSHES = 0, 1000, 1001, 1100, 2000, 3000
+SIDE_AXES = {"north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0)}
+
+
+def sway_rate_hz(height_m: float, jitter: float, bush: bool) -> float:
+    """Natural sway frequency: trees ~0.3-1.2 Hz (lower for taller), bushes ~1-2.5 Hz.
+
+    `jitter` is a uniform draw in [0, 1) that spreads the rate of otherwise equal items."""
+    if bush:
+        return 1.0 + 1.5 * jitter
+    return float(np.clip(3.0 / height_m, 0.25, 1.2) * (0.85 + 0.3 * jitter))
+
+
+def _band_position(section: dict, rng: np.random.Generator) -> list:
+    along = rng.uniform(-0.5, 0.5) * section["length_m"]
+    across = section["distance_m"] + rng.uniform(0.0, 1.0) * section["spread_m"]
+    ax, ay = SIDE_AXES[section["side"]]
+    return [float(ax * across - ay * along), float(ay * across + ax * along)]
+
+
+def _resolve_swaying(section: dict, wind: dict, rng: np.random.Generator, bush: bool) -> dict:
+    given = section["items"]
+    items = given if given is not None else [dict.fromkeys(("position",)) for _ in range(section["count"])]
+    out = []
+    for item in items:
+        item = dict(item)
+        draws = {
+            "position": _band_position(section, rng),
+            "height_m": float(rng.uniform(*section["height_m"])),
+            "radius_scale": float(rng.uniform(0.28, 0.4) if not bush else rng.uniform(0.6, 0.9)),
+            "sway_rate_jitter": float(rng.uniform()),
+            "amplitude_jitter": float(rng.uniform(0.7, 1.3)),
+            "sway_phase": float(rng.uniform(0, 2 * math.pi)),
+            "gust_phase": float(rng.uniform(0, 2 * math.pi)),
+            "shape_seed": int(rng.integers(0, 2**31 - 1)),
+        }
+        for key in ("position", "height_m", "sway_phase", "gust_phase", "shape_seed"):
+            if item.get(key) is None:
+                item[key] = draws[key]
+        if item.get("radius_m") is None:
+            item["radius_m"] = item["height_m"] * draws["radius_scale"]
+        if item.get("sway_hz") is None:
+            item["sway_hz"] = sway_rate_hz(item["height_m"], draws["sway_rate_jitter"], bush)
+        if item.get("sway_amplitude_deg") is None:
+            base = 3.0 if bush else 1.5
+            item["sway_amplitude_deg"] = base * wind["strength"] * draws["amplitude_jitter"]
+        out.append(item)
+    return {**section, "count": len(out), "items": out}
+
+
+def _resolve_rocks(section: dict, rng: np.random.Generator) -> dict:
+    given = section["items"]
+    items = given if given is not None else [{} for _ in range(section["count"])]
+    out = []
+    for item in items:
+        item = dict(item)
+        r = section["radius_m"] * math.sqrt(rng.uniform())
+        angle = rng.uniform(0, 2 * math.pi)
+        draws = {"position": [float(r * math.cos(angle)), float(r * math.sin(angle))],
+                 "size_m": float(rng.uniform(*section["size_m"])),
+                 "yaw_deg": float(rng.uniform(-180, 180)),
+                 "shape_seed": int(rng.integers(0, 2**31 - 1))}
+        for key, value in draws.items():
+            if item.get(key) is None:
+                item[key] = value
+        out.append(item)
+    return {**section, "count": len(out), "items": out}
+
+
+def _resolve_paths(section: dict, extent: list, rng: np.random.Generator) -> dict:
+    given = section["items"]
+    items = given if given is not None else [{} for _ in range(section["count"])]
+    half = min(extent) / 2
+    out = []
+    for item in items:
+        item = dict(item)
+        angle = rng.uniform(0, math.pi)
+        offset = rng.uniform(-6, 6)
+        nx, ny = -math.sin(angle), math.cos(angle)
+        cx, cy = nx * offset, ny * offset
+        dx, dy = math.cos(angle) * half, math.sin(angle) * half
+        draws = {"start": [float(cx - dx), float(cy - dy)], "end": [float(cx + dx), float(cy + dy)],
+                 "width_m": float(section["width_m"] * rng.uniform(0.8, 1.2))}
+        for key, value in draws.items():
+            if item.get(key) is None:
+                item[key] = value
+        out.append(item)
+    return {**section, "count": len(out), "items": out}
+
+
+def resolve_world(doc: SpecDocument, world: dict, seed: int) -> dict:
+    given = {kind: world[kind]["items"] is not None for kind in ("trees", "bushes", "rocks")}
+    world = dict(world)
+    for kind, bush in (("trees", False), ("bushes", True)):
+        world[kind] = _resolve_swaying(world[kind], world["wind"], rng_for(seed, kind), bush)
+    world["rocks"] = _resolve_rocks(world["rocks"], rng_for(seed, "rocks"))
+    world["paths"] = _resolve_paths(world["paths"], world["extent_m"], rng_for(seed, "paths"))
+    half = [v / 2 for v in world["extent_m"]]
+    for kind in ("trees", "bushes", "rocks"):
+        for i, item in enumerate(world[kind]["items"]):
+            x, y = item["position"]
+            if abs(x) > half[0] or abs(y) > half[1]:
+                raise doc.error(("world", kind, "items", i, "position") if given[kind] else ("world", kind, "distance_m"),
+                                f"({x:.1f}, {y:.1f}) is outside the world (extent_m {world['extent_m']})")
+    return world
+
+
+def sway_angle_deg(item: dict, wind: dict, time_s: float) -> float:
+    """Sway of a tree or bush about its base, in degrees, towards the wind direction.
+
+    A periodic sway at the item's own rate whose amplitude gusts slowly:
+    a(t) = A (1 + g sin(2 pi t / T_gust + phi_g)) sin(2 pi f t + phi), plus a lean of A/2 g.
+    """
+    gust = 1.0 + wind["gust_strength"] * math.sin(2 * math.pi * time_s / wind["gust_period_s"] + item["gust_phase"])
+    amplitude = item["sway_amplitude_deg"]
+    return amplitude * (gust * math.sin(2 * math.pi * item["sway_hz"] * time_s + item["sway_phase"])
+                        + 0.5 * wind["gust_strength"] * gust)
+
+
+def world_ground_truth(spec: dict) -> dict:
+    """annotations.json `world`: the swaying distractors with their rates and instance ids."""
+    out = {}
+    for kind, first_id in (("trees", ID_TREES), ("bushes", ID_BUSHES)):
+        out[kind] = [{"id": f"{kind[:-1] if kind == 'trees' else 'bush'}-{i}", "instance_id": first_id + i,
+                      "position": [*item["position"], 0.0], "height_m": item["height_m"],
+                      "radius_m": item["radius_m"], "sway_hz": item["sway_hz"],
+                      "sway_amplitude_deg": item["sway_amplitude_deg"]}
+                     for i, item in enumerate(spec["world"][kind]["items"])]
+    out["instance_ids"] = {"sky": ID_SKY, "ground": ID_GROUND, "paths": ID_PATHS, "rocks": ID_ROCKS,
+                           "trees": ID_TREES, "bushes": ID_BUSHES}
+    return out
