@@ -19,6 +19,7 @@ SUBCOMMANDS = {
     "leaderboard": ("benchmark.commands.leaderboard", "write the leaderboard of a scored suite"),
     "regress": ("benchmark.commands.regress", "compare a scored suite with a baseline"),
     "demo": ("benchmark.commands.demo", "the whole job on the built-in default"),
+    "render-suite": ("benchmark.commands.render_suite", "render a suite into the clip cache (local or ray)"),
 }
 
 

@@ -173,7 +173,7 @@ def load_suite(name_or_path: str | Path, resolve: Resolver | None = None,
     path = suite_path(name_or_path)
     doc = load_yaml(path)
     data = doc.data
-    if isinstance(data, dict) and "real_footage" in data:
+    if isinstance(data, dict) and ("real_footage" in data or data.get("format") == "wavebench-real/1"):
         from benchmark.real_footage import load_real_suite
         return load_real_suite(doc, path)
     _check_mapping(doc, (), SUITE_KEYS)

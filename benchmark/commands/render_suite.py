@@ -1,0 +1,66 @@
+"""`wavebench render-suite SUITE`: render what the cache lacks, optionally export the suite.
+
+    wavebench render-suite ci-smoke --workers 2
+    wavebench render-suite uav-trials-mini --executor ray --ray-address 10.0.0.5:6379
+    wavebench render-suite ci-smoke --export coco,mot,ava --export-dir out/ci-smoke
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from benchmark.executors import EXECUTORS
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("suite", help="a suite name (scenes/suites/<name>.yaml) or the path of a suite file")
+    parser.add_argument("--executor", choices=EXECUTORS, default="local",
+                        help="local: a process pool on this machine (default); ray: one Ray task per clip")
+    parser.add_argument("--ray-address", default=None,
+                        help="address of a running Ray cluster (default: start a local Ray instance)")
+    parser.add_argument("--workers", type=int, default=1, help="clips rendered at once (default 1)")
+    parser.add_argument("--preset", default=None, help="render preset for every clip (default: the suite's)")
+    parser.add_argument("--cache-dir", type=Path, default=None,
+                        help="cache folder (default: the generator's cache dir); clips go to <cache>/clips")
+    parser.add_argument("--list", action="store_true", help="list the suite's clips and keys; render nothing")
+    parser.add_argument("--export", default="", help="comma-separated formats to export: coco, mot, ava")
+    parser.add_argument("--export-dir", type=Path, default=None, help="where exports go (default out/<suite>)")
+    parser.add_argument("--no-progress", action="store_true", help="no progress bars")
+
+
+def run(args: argparse.Namespace) -> int:
+    from benchmark.cache import RenderError, clips_dir, render_suite
+    from benchmark.suites import load_suite
+
+    suite = load_suite(args.suite)
+    if args.list:
+        for clip, key in zip(suite.clips, suite.clip_keys(args.preset)):
+            print(f"{clip.id}\t{key}\t{clip.source}")
+        print(f"suite {suite.name}: {len(suite.clips)} clips, hash {suite.hash_for(args.preset)}")
+        return 0
+    formats = [f for f in args.export.split(",") if f]
+    if formats:
+        from benchmark.export import EXPORTERS
+        unknown = [f for f in formats if f not in EXPORTERS]
+        if unknown:
+            print(f"wavebench render-suite: unknown export format {unknown[0]!r} "
+                  f"(known: {', '.join(EXPORTERS)})", file=sys.stderr)
+            return 2
+    try:
+        report = render_suite(suite, executor=args.executor, workers=args.workers, preset=args.preset,
+                              cache_dir=args.cache_dir, ray_address=args.ray_address,
+                              progress=not args.no_progress)
+    except RenderError as exc:
+        print(f"wavebench render-suite: {exc}", file=sys.stderr)
+        return 1
+    print(f"suite {suite.name} ({suite.hash_for(args.preset)[:16]}): {len(report.folders)} clips, "
+          f"rendered {len(report.rendered)}, reused {report.reused}, {report.seconds:.1f} s; "
+          f"clips in {clips_dir(args.cache_dir) if suite.kind != 'real' else 'the real-footage cache'}")
+    if formats:
+        from benchmark.export import export_suite
+        out = args.export_dir or Path("out") / suite.name
+        written = export_suite([(c.id, f) for c, f in zip(suite.clips, report.folders)], out, formats, suite.name)
+        for fmt, path in written.items():
+            print(f"export {fmt}: {path}")
+    return 0
