@@ -16,14 +16,14 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 
 class MalformedOutput(ValueError):
     """Adapter output that is not the protocol's shape; names the stdout line."""
 
 
-@dataclass(frozen=True)
-class Track:
+class Track(NamedTuple):
     box: tuple  # (x_min, y_min, x_max, y_max), pixels
     periodic: bool
     stationary: bool
@@ -54,34 +54,44 @@ def _reject_constant(token: str) -> float:
 _decoder = json.JSONDecoder(parse_constant=_reject_constant)
 
 
+_COORD_TYPES = frozenset({int, float, type(None)})  # bool is its own type, so never a coordinate
+
+
 def _is_number(value) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool)
 
 
 def _flag(track: dict, key: str, where: str) -> bool:
     value = track.get(key, False)
-    if not isinstance(value, bool):
+    if type(value) is not bool:
         raise MalformedOutput(f"{where}: key '{key}' must be true or false, got {value!r}")
     return value
 
 
-def _track(raw, where: str, out: Detections) -> Track | None:
-    if not isinstance(raw, dict):
-        raise MalformedOutput(f"{where}: a track must be an object, got {type(raw).__name__}")
+def _where(number: int, index: int) -> str:
+    return f"stdout line {number} tracks[{index}]"
+
+
+def _track(raw, number: int, index: int, dropped: dict) -> Track | None:
+    """One track of stdout line `number`; None (counted in `dropped`) when its box is unusable."""
+    if type(raw) is not dict:
+        raise MalformedOutput(f"{_where(number, index)}: a track must be an object, got {type(raw).__name__}")
     box = raw.get("box")
-    if not (isinstance(box, list) and len(box) == 4 and all(v is None or _is_number(v) for v in box)):
-        raise MalformedOutput(f"{where}: key 'box' must be a list of four numbers, got {box!r}")
-    periodic, stationary = _flag(raw, "periodic", where), _flag(raw, "stationary", where)
-    if any(v is None or not math.isfinite(v) for v in box):
-        out.warn("non_finite_boxes")
+    if not (type(box) is list and len(box) == 4 and all(type(v) in _COORD_TYPES for v in box)):
+        raise MalformedOutput(f"{_where(number, index)}: key 'box' must be a list of four numbers, got {box!r}")
+    periodic, stationary = raw.get("periodic", False), raw.get("stationary", False)
+    if type(periodic) is not bool or type(stationary) is not bool:
+        _flag(raw, "periodic", _where(number, index))
+        _flag(raw, "stationary", _where(number, index))
+    if None in box or not math.isfinite(box[0] + box[1] + box[2] + box[3]):
+        dropped["non_finite_boxes"] = dropped.get("non_finite_boxes", 0) + 1
         return None
-    x0, y0, x1, y1 = (float(v) for v in box)
+    x0, y0, x1, y1 = box
     if not (x1 > x0 and y1 > y0):
-        out.warn("empty_or_inverted_boxes")
+        dropped["empty_or_inverted_boxes"] = dropped.get("empty_or_inverted_boxes", 0) + 1
         return None
     score = raw.get("score")
-    return Track(box=(x0, y0, x1, y1), periodic=periodic, stationary=stationary,
-                 id=raw.get("id"), score=float(score) if _is_number(score) else None)
+    return Track((x0, y0, x1, y1), periodic, stationary, raw.get("id"), score if _is_number(score) else None)
 
 
 def parse_lines(lines, num_frames: int) -> Detections:
@@ -108,8 +118,12 @@ def parse_lines(lines, num_frames: int) -> Detections:
         raw_tracks = record.get("tracks")
         if not isinstance(raw_tracks, list):
             raise MalformedOutput(f"{where}: key 'tracks' must be a list, got {raw_tracks!r}")
-        dropped = Detections(frames=[], total_ms=[])  # value warnings count only for lines that are kept
-        tracks = tuple(t for t in (_track(r, f"{where} tracks[{i}]", dropped) for i, r in enumerate(raw_tracks)) if t)
+        dropped: dict = {}  # value warnings count only for lines that are kept
+        tracks = []
+        for index, raw in enumerate(raw_tracks):
+            track = _track(raw, number, index, dropped)
+            if track is not None:
+                tracks.append(track)
         if not 0 <= frame < num_frames:
             out.warn("frames_out_of_range")
             continue
@@ -120,9 +134,9 @@ def parse_lines(lines, num_frames: int) -> Detections:
             out.warn("out_of_order_frames")
         latest = max(latest, frame)
         seen[frame] = True
-        for kind, count in dropped.warnings.items():
+        for kind, count in dropped.items():
             out.warn(kind, count)
-        out.frames[frame] = tracks
+        out.frames[frame] = tuple(tracks)
         timings = record.get("timings_ms")
         if isinstance(timings, dict) and _is_number(timings.get("total")) and math.isfinite(timings["total"]):
             out.total_ms[frame] = float(timings["total"])

@@ -8,7 +8,9 @@ from __future__ import annotations
 import hashlib
 import json
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 
@@ -34,8 +36,7 @@ def union(a, b):
     return (min(a[0], b[0]), min(a[1], b[1]), max(a[2], b[2]), max(a[3], b[3]))
 
 
-@dataclass(frozen=True)
-class Person:
+class Person(NamedTuple):
     id: int
     action: str
     signalling: bool
@@ -64,8 +65,13 @@ class ClipTruth:
     def duration_s(self) -> float:
         return self.num_frames / self.fps
 
-    def signal_frames(self) -> list[int]:
+    @cached_property
+    def _signal_frames(self) -> list[int]:
         return [t for t, persons in enumerate(self.frames) if any(p.signalling for p in persons)]
+
+    def signal_frames(self) -> list[int]:
+        """Frames in which somebody is signalling (docs/metrics.md), in order."""
+        return self._signal_frames
 
     def has_subject(self) -> bool:
         """Whether anyone in the clip ever waves both arms (the trial's subject)."""
@@ -73,7 +79,7 @@ class ClipTruth:
 
 
 def _box(value):
-    return None if value is None else tuple(float(v) for v in value)
+    return None if value is None else tuple(map(float, value))
 
 
 def _person(raw: dict) -> Person:
@@ -84,13 +90,6 @@ def _person(raw: dict) -> Person:
         body=union(visible, upper) if visible is not None else None, upper=upper,
         hands=tuple((float(h["xy"][0]), float(h["xy"][1])) for h in raw.get("hands") or []),
     )
-
-
-def _camera_centre(camera: dict | None):
-    if not camera or "R_wc" not in camera or "t_wc" not in camera:
-        return None
-    rotation = np.asarray(camera["R_wc"], dtype=float)
-    return -rotation.T @ np.asarray(camera["t_wc"], dtype=float)
 
 
 def check_complete(clip_dir: Path) -> dict:
@@ -131,7 +130,8 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
             raise ClipError(f"{ann_path}: key '{key}' missing")
     num_frames = int(ann["num_frames"])
     frames: list = [()] * num_frames
-    centres = np.full((num_frames, 3), np.nan)
+    rotations = np.full((num_frames, 3, 3), np.nan)
+    translations = np.full((num_frames, 3), np.nan)
     actions = set()
     for position, frame in enumerate(ann["frames"]):
         index = frame.get("index", position)
@@ -140,9 +140,10 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
         persons = tuple(_person(p) for p in frame.get("persons") or [])
         actions.update(p.action for p in persons)
         frames[index] = persons
-        centre = _camera_centre(frame.get("camera"))
-        if centre is not None:
-            centres[index] = centre
+        camera = frame.get("camera") or {}
+        if "R_wc" in camera and "t_wc" in camera:
+            rotations[index], translations[index] = camera["R_wc"], camera["t_wc"]
+    centres = -np.einsum("nji,nj->ni", rotations, translations)  # C = -R_wc^T t_wc per frame
     legs = (ann.get("flight") or {}).get("legs")
     return ClipTruth(
         clip_id=str(ann.get("clip_id", clip_dir.name)), path=clip_dir, fps=float(ann["fps"]),

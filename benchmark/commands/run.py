@@ -47,9 +47,11 @@ def resolve_source(args) -> tuple[list[Path], SuiteInfo]:
         from .. import suites
     except ModuleNotFoundError as exc:
         raise ClipError(f"--suite needs benchmark.suites, which is not available ({exc}); use --clips DIR") from None
+    ensure_rendered = getattr(suites, "ensure_rendered", None)
+    if ensure_rendered is None:
+        from ..cache import ensure_rendered
     suite = suites.load_suite(args.suite)
-    clips = suites.ensure_rendered(suite, executor=getattr(args, "executor", "local"),
-                                   workers=getattr(args, "workers", 1))
+    clips = ensure_rendered(suite, executor=getattr(args, "executor", "local"), workers=getattr(args, "workers", 1))
     return [Path(c) for c in clips], SuiteInfo(suite.name, suite.hash)
 
 

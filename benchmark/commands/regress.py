@@ -1,0 +1,68 @@
+"""`wavebench regress`: score a suite with the baseline's adapters and fail on a regression.
+
+Exit status: 0 when every metric is within its tolerance (docs/metrics.md), 1 on a
+regression, 2 on bad input.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from detector_adapters.registry import AdapterError, Registry
+
+from ..harness import run_adapters
+from ..publish import publish
+from ..regression import compare
+from ..truth import ClipError
+from .run import add_source_arguments, resolve_source
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    add_source_arguments(parser)
+    parser.set_defaults(results=Path("out") / "regress")
+    parser.add_argument("--baseline", required=True, type=Path, help="a stored leaderboard.json")
+    parser.add_argument("--no-run", action="store_true",
+                        help="compare the existing <results>/<suite>/leaderboard.json instead of running")
+    parser.add_argument("--timeout", type=float, help="per-clip timeout in seconds")
+    parser.add_argument("--runtime-tolerance", type=float,
+                        help="also fail when ms/frame grows by more than this fraction (e.g. 0.5)")
+
+
+def _load_baseline(path: Path) -> dict:
+    try:
+        board = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ClipError(f"{path}: baseline not found") from None
+    except json.JSONDecodeError as exc:
+        raise ClipError(f"{path}:{exc.lineno}: not valid JSON ({exc.msg})") from None
+    if not isinstance(board, dict) or not isinstance(board.get("rows"), list):
+        raise ClipError(f"{path}: key 'rows': not a leaderboard.json")
+    return board
+
+
+def run(args) -> int:
+    try:
+        baseline = _load_baseline(args.baseline)
+        clips, suite = resolve_source(args)
+        out_dir = args.results / suite.name
+        if args.no_run:
+            current = _load_baseline(out_dir / "leaderboard.json")
+        else:
+            registry = Registry()
+            adapters = [registry.get(row["adapter"]) for row in baseline["rows"]]
+            run_adapters(clips, adapters, out_dir, suite, timeout_s=args.timeout)
+            current, _ = publish(out_dir, suite.name, suite.hash)
+    except (ClipError, AdapterError) as exc:
+        print(f"wavebench regress: {exc}", file=sys.stderr)
+        return 2
+    if baseline.get("suite_hash") != current.get("suite_hash"):
+        print(f"wavebench regress: note: suite hash {current.get('suite_hash')} differs from the baseline's "
+              f"{baseline.get('suite_hash')} (the suite or the generator changed)", file=sys.stderr)
+    findings = compare(baseline, current, args.runtime_tolerance)
+    for finding in findings:
+        print(finding.line())
+    regressions = [f for f in findings if f.regressed]
+    print(f"wavebench regress: {len(regressions)} regression(s) against {args.baseline}")
+    return 1 if regressions else 0

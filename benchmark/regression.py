@@ -1,0 +1,73 @@
+"""Comparing a scored suite with a stored baseline leaderboard (tolerances: docs/metrics.md).
+
+Each tolerance is absolute, in the metric's own unit (fractions for rates). A metric
+regresses when it moves in its bad direction by more than its tolerance. Runtime is
+compared only when a relative runtime tolerance is given (it depends on the machine).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+HIGHER, LOWER = "higher", "lower"
+
+TOLERANCES = {  # metric: (better direction, absolute tolerance)
+    "dr": (HIGHER, 0.05),
+    "fdr": (LOWER, 0.05),
+    "no_signal_fdr": (LOWER, 0.05),
+    "trial_success": (HIGHER, 0.10),
+    "precision": (HIGHER, 0.05),
+    "recall": (HIGHER, 0.05),
+    "false_alarms_per_min": (LOWER, 0.5),
+    "ttd_median_s": (LOWER, 0.5),
+    "errors": (LOWER, 0),
+}
+
+
+@dataclass(frozen=True)
+class Finding:
+    adapter: str
+    metric: str
+    baseline: object
+    current: object
+    regressed: bool
+    note: str
+
+    def line(self) -> str:
+        mark = "REGRESSED" if self.regressed else "ok"
+        return f"{mark:<9} {self.adapter:<28} {self.metric:<22} {_fmt(self.baseline):>10} -> {_fmt(self.current):<10} {self.note}"
+
+
+def _fmt(value) -> str:
+    if value is None:
+        return "n/a"
+    return f"{value:.4g}" if isinstance(value, float) else str(value)
+
+
+def _check(adapter: str, metric: str, base, cur, direction: str, tolerance: float) -> Finding:
+    if base is None:
+        return Finding(adapter, metric, base, cur, False, "no baseline value")
+    if cur is None:
+        return Finding(adapter, metric, base, cur, True, "now n/a")
+    worse = (base - cur) if direction == HIGHER else (cur - base)
+    regressed = worse > tolerance + 1e-12
+    return Finding(adapter, metric, base, cur, regressed, f"{direction} is better, tolerance {tolerance:g}")
+
+
+def compare(baseline: dict, current: dict, runtime_tolerance: float | None = None) -> list[Finding]:
+    """Findings for every adapter of the baseline; a missing adapter is a regression."""
+    rows = {row["adapter"]: row for row in current["rows"]}
+    findings = []
+    for base_row in baseline["rows"]:
+        name = base_row["adapter"]
+        row = rows.get(name)
+        if row is None:
+            findings.append(Finding(name, "(adapter)", "present", "missing", True, "not in the current results"))
+            continue
+        for metric, (direction, tolerance) in TOLERANCES.items():
+            findings.append(_check(name, metric, base_row["metrics"].get(metric), row["metrics"].get(metric),
+                                   direction, tolerance))
+        if runtime_tolerance is not None:
+            base = base_row["metrics"].get("ms_per_frame")
+            allowed = None if base is None else base * runtime_tolerance
+            findings.append(_check(name, "ms_per_frame", base, row["metrics"].get("ms_per_frame"), LOWER, allowed or 0.0))
+    return findings
