@@ -61,6 +61,8 @@ def _vegetation(count: int, height: list, distance: float, spread: float) -> dic
 
 
 SCHEMA: dict = {
+    "format": Field(TEXT, FORMAT, choices=(FORMAT,), help="written by the generator"),
+    "generator_version": Field(TEXT, nullable=True, help="written by the generator; ignored on input"),
     "clip_id": Field(TEXT, nullable=True, help="defaults to the scene file's name"),
     "seed": Field(INTEGER, 0, min=0, max=2**31 - 1),
     "duration": Field(NUMBER, 3.0, min=0.01, max=3600, help="seconds"),
@@ -141,6 +143,7 @@ SCHEMA: dict = {
     },
     "render": {
         "preset": Field(TEXT, "draft", choices=tuple(presets.RENDER)),
+        "engine": Field(TEXT, choices=("workbench", "cycles"), nullable=True, help="follows from the preset"),
         "samples": Field(INTEGER, min=1, max=4096, nullable=True),
         "denoise": Field(BOOLEAN, nullable=True),
         "max_bounces": Field(INTEGER, min=0, max=32, nullable=True),
@@ -187,7 +190,7 @@ def resolve_document(doc: SpecDocument) -> dict:
     if spec["clip_id"] is None:
         spec["clip_id"] = Path(doc.file).stem
     _resolve_camera(doc, spec)
-    _resolve_presets(spec)
+    _resolve_presets(doc, spec)
     _resolve_frames(doc, spec)
     _resolve_render(doc, spec)
     _check_flight(doc, spec)
@@ -195,7 +198,8 @@ def resolve_document(doc: SpecDocument) -> dict:
     spec["shake"]["components"] = shake.resolve_components(spec["shake"], spec["seed"])
     _check_view_inside_world(doc, spec)
     spec["actors"] = _resolve_actors(doc, spec)
-    return {"format": FORMAT, "generator_version": __version__, **spec}
+    spec["generator_version"] = __version__
+    return spec
 
 
 def _resolve_camera(doc: SpecDocument, spec: dict) -> None:
@@ -221,12 +225,14 @@ def _fill(section: dict, preset: dict) -> None:
             section[key] = copy.deepcopy(value)
 
 
-def _resolve_presets(spec: dict) -> None:
+def _resolve_presets(doc: SpecDocument, spec: dict) -> None:
     _fill(spec["light"], presets.LIGHT[spec["light"]["preset"]])
     _fill(spec["shake"], presets.SHAKE[spec["shake"]["level"]])
     render = spec["render"]
-    _fill(render, {k: v for k, v in presets.RENDER[render["preset"]].items() if k != "engine"})
-    render["engine"] = presets.RENDER[render["preset"]]["engine"]
+    engine = presets.RENDER[render["preset"]]["engine"]
+    if render["engine"] not in (None, engine):
+        raise doc.error(("render", "engine"), f"the {render['preset']} preset renders with {engine}")
+    _fill(render, presets.RENDER[render["preset"]])
 
 
 def num_frames(spec: dict) -> int:

@@ -120,6 +120,8 @@ class Renderer:
         for obj in scene.collection.objects:
             if obj.type != "LIGHT":
                 gt.collection.objects.link(obj)
+        for child in scene.collection.children:
+            gt.collection.children.link(child)
         gt.camera = scene.camera
         gt.world = bpy.data.worlds.new("black")
         _common(gt, width, height, self.gt_exr)

@@ -1,0 +1,162 @@
+"""The scene model without Blender: validation messages, defaults, seeds, camera and flight maths."""
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+import textwrap
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from generator import camera, shake
+from generator.flight import flight_state
+from generator.spec import resolve_scene, resolve_text
+from generator.spec_errors import SpecError
+
+REPO = Path(__file__).resolve().parent.parent
+EXAMPLES = sorted((REPO / "scenes").glob("*.yaml"))
+
+
+def error_of(text: str) -> SpecError:
+    with pytest.raises(SpecError) as info:
+        resolve_text(textwrap.dedent(text), "scene.yaml")
+    return info.value
+
+
+@pytest.mark.parametrize("text, line, key, words", [
+    ("seed: 1\ncamera:\n  fsp: 30\n", 3, "camera.fsp", "unknown key"),
+    ("camera:\n  fps: fast\n", 2, "camera.fps", "must be a number between 1 and 240, got 'fast'"),
+    ("flight:\n  altitude_m: -3\n", 2, "flight.altitude_m", "between 1 and 200"),
+    ("world:\n  trees:\n    count: 2.5\n", 3, "world.trees.count", "whole number"),
+    ("light:\n  preset: dusk\n", 2, "light.preset", "one of sunny, overcast"),
+    ("camera:\n  resolution: [640]\n", 2, "camera.resolution", "list of 2 numbers"),
+    ("render:\n  preset: draft\n  samples: 3\n", 3, "render.samples", "anti-aliasing samples"),
+    ("duration: 1\nframes: [10, 99]\n", 2, "frames", "0 <= first < end <= 30"),
+    ("camera:\n  gimbal_pitch_deg: -10\n", 2, "camera.gimbal_pitch_deg", "horizon"),
+    ("world:\n  extent_m: [10, 10]\n", 2, "world.extent_m", "past the edge of the world"),
+    ("flight:\n  mode: waypoints\n  waypoints:\n    - {xy: [0, 0]}\n", 3, "flight.waypoints", "at least 2"),
+    ("camera: 30\n", 1, "camera", "must be a section"),
+    ("world:\n  trees:\n    items:\n      - {position: [0, 300]}\n", 4, "world.trees.items[0].position",
+     "outside the world"),
+])
+def test_bad_input_names_file_line_and_key(text, line, key, words):
+    err = error_of(text)
+    assert (err.file, err.line, err.key) == ("scene.yaml", line, key)
+    assert words in err.message
+
+
+def test_missing_file_is_a_spec_error(tmp_path):
+    with pytest.raises(SpecError) as info:
+        resolve_scene(tmp_path / "nope.yaml")
+    assert "file not found" in str(info.value) and "nope.yaml" in str(info.value)
+
+
+def test_actors_without_a_people_plugin_or_with_one_are_handed_over():
+    text = "actors:\n  - {id: 1, position: [0, 0], action: {name: stand}}\n"
+    try:
+        import generator.humans.spec  # noqa: F401
+    except ImportError:
+        assert "people plug-in" in error_of(text).message
+    else:
+        assert len(resolve_text(text, "scene.yaml")["actors"]) == 1
+
+
+def test_defaults_come_from_presets_and_the_paper_camera():
+    spec = resolve_text("light: {preset: late_afternoon}\n", "s.yaml")
+    assert spec["camera"]["resolution"] == [640, 480]
+    assert spec["camera"]["hfov_deg"] == pytest.approx(57.5, abs=0.1)
+    assert spec["light"]["sun_elevation_deg"] == 18.0
+    assert spec["render"]["engine"] == "workbench"
+    assert spec["frames"] == [0, 90]
+
+
+def test_resolution_is_deterministic_and_idempotent():
+    text = "seed: 4\nworld: {trees: {count: 3}, bushes: {count: 2}, rocks: {count: 4}, paths: {count: 1}}\n"
+    a, b = resolve_text(text, "s.yaml"), resolve_text(text, "s.yaml")
+    assert a == b
+    again = resolve_text(yaml.safe_dump(a), "s.yaml")
+    assert again == a
+    other = resolve_text(text.replace("seed: 4", "seed: 5"), "s.yaml")
+    assert other["world"]["trees"]["items"] != a["world"]["trees"]["items"]
+    assert other["shake"]["components"] != a["shake"]["components"]
+
+
+def test_overrides_are_merged_before_validation(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text("duration: 2\ncamera: {fps: 20}\n")
+    spec = resolve_scene(path, {"camera": {"resolution": [160, 120]}, "duration": 0.5})
+    assert spec["camera"]["resolution"] == [160, 120] and spec["camera"]["fps"] == 20
+    assert spec["frames"] == [0, 10]
+    with pytest.raises(SpecError) as info:
+        resolve_scene(path, {"camera": {"colour": 1}})
+    assert info.value.key == "camera.colour"
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=[p.name for p in EXAMPLES])
+def test_example_scenes_resolve(path):
+    spec = resolve_scene(path)
+    assert spec["clip_id"] == path.stem
+
+
+def test_homography_maps_ground_points_between_poses():
+    spec = resolve_text("shake: {level: high}\nflight: {start_s: 2.0}\n", "s.yaml")
+    K = camera.intrinsics(640, 480, spec["camera"]["hfov_deg"])
+    this, prev = camera.camera_pose(spec, 10), camera.camera_pose(spec, 9)
+    ground = np.array([[1.0, 2.0, 0.0], [-3.0, 0.5, 0.0], [2.0, -4.0, 0.0]])
+    u_this, u_prev = camera.project(K, *this, ground), camera.project(K, *prev, ground)
+    H = camera.homography_to_prev(K, this, prev)
+    mapped = (H @ np.column_stack([u_this, np.ones(3)]).T).T
+    assert np.allclose(mapped[:, :2] / mapped[:, 2:], u_prev, atol=1e-6)
+    assert np.abs(u_this - u_prev).max() > 0.5            # the camera really moved
+
+
+def test_look_rotation_is_a_rotation_looking_down_the_heading():
+    R_cw = camera.look_rotation(90.0, -60.0)
+    assert np.allclose(R_cw.T @ R_cw, np.eye(3)) and np.isclose(np.linalg.det(R_cw), 1.0)
+    forward = R_cw[:, 2]
+    assert forward[1] > 0 and forward[2] == pytest.approx(-math.sin(math.radians(60)))
+    assert R_cw[2, 0] == pytest.approx(0.0)                # image x stays horizontal
+
+
+def test_flight_legs_speed_hover_and_return():
+    flight = resolve_text("flight: {a: [0, 0], b: [10, 0], speed_mps: 2, accel_mps2: 1, hover_s: 3}\n",
+                          "s.yaml")["flight"]
+    travel = 10 / 2 + 2 / 1                                   # trapezoid: D/v + v/a
+    assert flight_state(flight, 0.0).position[:2] == (0.0, 0.0)
+    mid = flight_state(flight, travel / 2)
+    assert mid.position[0] == pytest.approx(5.0) and not mid.hovering
+    v = (flight_state(flight, travel / 2 + 0.05).position[0] - flight_state(flight, travel / 2 - 0.05).position[0]) / 0.1
+    assert v == pytest.approx(2.0, rel=1e-6)
+    hover = flight_state(flight, travel + 1.0)
+    assert hover.position[0] == pytest.approx(10.0) and hover.hovering and hover.leg == 0
+    back = flight_state(flight, travel + 3.0 + travel / 2)
+    assert back.position[0] == pytest.approx(5.0) and back.leg == 1
+    assert flight_state(flight, 0.0).position[2] == 12.0
+
+
+def test_shake_has_the_requested_rms_and_band():
+    spec = resolve_text("shake: {level: medium, vibration_deg: 0, drift_m: 0}\n", "s.yaml")
+    components = spec["shake"]["components"]
+    t = np.arange(0, 200, 0.01)
+    pitch = np.array([shake.offsets(components, s)["pitch"] for s in t[:20000]])
+    assert np.sqrt(np.mean(pitch**2)) == pytest.approx(0.15, rel=0.25)
+    low, high = spec["shake"]["gimbal_band_hz"]
+    assert all(low <= c["hz"] <= high for c in components)
+    power = np.abs(np.fft.rfft(pitch * np.hanning(len(pitch)))) ** 2
+    freqs = np.fft.rfftfreq(len(pitch), 0.01)
+    assert power[freqs > 1.5 * high].sum() < 0.01 * power.sum()   # band-limited, not white
+
+
+def test_cli_reports_a_bad_scene_and_writes_nothing(tmp_path):
+    scene = tmp_path / "bad.yaml"
+    scene.write_text("seed: 1\nworld:\n  wind: {strenght: 2}\n")
+    out = tmp_path / "clip"
+    proc = subprocess.run([sys.executable, "-m", "benchmark.cli", "render", str(scene), "--out", str(out)],
+                          cwd=REPO, capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert f"{scene}:3: key 'world.wind.strenght': unknown key" in proc.stderr
+    assert proc.stderr.strip().count("\n") == 0
+    assert not out.exists() and not (tmp_path / "clip.partial").exists()
