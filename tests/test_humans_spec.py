@@ -1,0 +1,97 @@
+"""The actors section without Blender: errors name file, line and key; resolution is seeded,
+complete and idempotent; motion curves keep their rates and speeds."""
+from __future__ import annotations
+
+import textwrap
+
+import numpy as np
+import pytest
+import yaml
+
+from generator.humans.actions import ACTIONS
+from generator.humans.mesh import build_body
+from generator.humans.motion import actor_state
+from generator.humans.pose import solve_pose
+from generator.humans.spec import resolve_actors
+from generator.spec_errors import SpecError, parse_yaml_text
+
+SCENE = {"duration": 6.0, "world": {"extent_m": [40.0, 40.0]}, "camera": {"fps": 30.0}}
+GOOD = textwrap.dedent("""\
+    actors:
+      - id: 1
+        position: [0.0, 1.0]
+        timeline:
+          - {action: stand, start_s: 0.0, end_s: 2.0}
+          - {action: wave_both, start_s: 2.0, rate_hz: 1.2}
+      - id: 2
+        path: [[-5.0, 0.0], [5.0, 0.0]]
+        action: {name: walk, speed_mps: 1.4}
+    """)
+
+
+def resolve(text, seed=3, scene=SCENE):
+    return resolve_actors(parse_yaml_text(text, "scene.yaml"), ("actors",), scene, np.random.default_rng(seed))
+
+
+@pytest.mark.parametrize("old,new,line,key,words", [
+    ("action: wave_both,", "action: wave_bothh,", 6, "actors[0].timeline[1].action", "unknown action 'wave_bothh'"),
+    ("rate_hz: 1.2", "rate_hz: -1.2", 6, "actors[0].timeline[1].rate_hz", "must be a positive rate"),
+    ("position: [0.0, 1.0]", "position: [0.0, 25.0]", 3, "actors[0].position", "outside the world"),
+    ("[5.0, 0.0]]", "[50.0, 0.0]]", 8, "actors[1].path[1]", "outside the world"),
+    ("start_s: 2.0, rate", "start_s: 1.5, rate", 6, "actors[0].timeline[1].start_s", "overlaps the previous segment"),
+    ("end_s: 2.0}", "end_s: -2.0}", 5, "actors[0].timeline[0].end_s", "a time in seconds"),
+    ("speed_mps: 1.4", "speed_mps: 14", 9, "actors[1].action.speed_mps", "walking speed"),
+    ("- id: 2", "- id: 1", 7, "actors[1].id", "used by another actor"),
+])
+def test_bad_actors_name_file_line_and_key(old, new, line, key, words):
+    assert old in GOOD
+    with pytest.raises(SpecError) as err:
+        resolve(GOOD.replace(old, new))
+    message = str(err.value)
+    assert message.startswith(f"scene.yaml:{line}: key '{key}'"), message
+    assert words in message
+
+
+def test_resolution_is_seeded_complete_and_idempotent():
+    first = resolve(GOOD)
+    assert first == resolve(GOOD)
+    assert first != resolve(GOOD, seed=4)
+    again = resolve(yaml.safe_dump({"actors": first}), seed=99)
+    assert again == first
+    waver, walker = first
+    assert [s["action"] for s in waver["timeline"]] == ["stand", "wave_both"]
+    assert waver["timeline"][-1]["end_s"] == SCENE["duration"]
+    for key in ("sex", "height_m", "age_years", "skin_tone", "upper", "lower", "hair", "headwear"):
+        assert key in waver["body"]
+    assert walker["timeline"][0]["rate_hz"] == pytest.approx(0.97)
+
+
+def test_every_action_poses_a_body_with_feet_on_the_ground():
+    body = build_body({"gender": 0.5, "age": 0.5, "muscle": 0.5, "weight": 0.5}, 1.75)
+    for name in ACTIONS:
+        actor = resolve(f"actors:\n  - position: [0, 0]\n    action: {name}\n")[0]
+        for t in np.linspace(0.0, 5.0, 11):
+            _, offset, fk = solve_pose(body.bones, actor_state(actor, t).params)
+            lowest = min(fk[k][n][2] for k in ("head", "tail") for n in ("ball_l", "ball_r"))
+            assert -0.02 < lowest < 0.25, (name, t, lowest)
+            head = fk["tail"]["head"][2]
+            assert 0.9 < head < 1.85, (name, t, head)
+
+
+def test_wave_hand_trajectory_has_the_requested_rate():
+    """Plain-Python forward kinematics (the rendered check is in test_humans_render.py)."""
+    body = build_body({"gender": 0.0, "age": 0.5, "muscle": 0.5, "weight": 0.5}, 1.65)
+    actor = resolve("actors:\n  - position: [0, 0]\n    action: {name: wave_both, rate_hz: 1.7}\n")[0]
+    t = np.arange(0, 6.0, 1 / 30)
+    x = np.array([solve_pose(body.bones, actor_state(actor, ti).params)[2]["head"]["hand_l"][0] for ti in t])
+    spec = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(len(x)), 16 * len(x)))
+    freq = np.fft.rfftfreq(16 * len(x), 1 / 30)[np.argmax(spec)]
+    assert abs(freq - 1.7) / 1.7 < 0.02
+
+
+def test_walker_keeps_speed_and_stays_in_the_world():
+    actor = resolve("actors:\n  - position: [15, 0]\n    heading_deg: 0\n    action: {name: run, speed_mps: 4.0}\n")[0]
+    pos = np.array([actor_state(actor, t).position for t in np.arange(0, 6.0, 0.1)])
+    assert np.all(np.abs(pos) <= 20.0)
+    steps = np.linalg.norm(np.diff(pos, axis=0), axis=1) / 0.1
+    assert np.median(steps) == pytest.approx(4.0, rel=1e-6)
