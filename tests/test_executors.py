@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import json
 import textwrap
+from pathlib import Path
 
 import pytest
 import test_suites_standin as standin
 
 from benchmark.cache import RenderError, ensure_rendered, render_suite
-from benchmark.executors import install_archive, _tar_folder
+from benchmark.executors import RenderJob, _ray_render, _tar_folder, install_archive
 from benchmark.suites import Versions, load_suite
 
 VERSIONS = Versions(generator="0.1.0", blender="5.0.1")
@@ -110,3 +111,27 @@ def test_a_clip_archive_installs_atomically_into_the_cache(suite_file, tmp_path)
     install_archive(_tar_folder(folder), target)
     assert (target / "COMPLETE").read_text() == (folder / "COMPLETE").read_text()
     assert sorted(p.name for p in target.parent.iterdir()) == [folder.name, folder.name + ".lock"]
+
+
+class FrameCounts:
+    """Stands in for the Ray progress actor handle: records what a task reports."""
+
+    def __init__(self):
+        self.reports = []
+        self.set_frames = self
+
+    def remote(self, key, count):
+        self.reports.append((key, count))
+
+
+def test_a_ray_task_off_the_shared_disk_sends_its_clip_back_as_an_archive(suite_file, tmp_path):
+    path, _ = suite_file
+    suite = load(path)
+    key = suite.clip_keys()[0]
+    job = RenderJob(key=key, clip_id="b10", scene=str(suite.clips[0].scene), overrides=suite.clips[0].overrides,
+                    out_dir=str(tmp_path / "driver" / "clips" / key), preset="draft", expected_frames=3,
+                    renderer=STANDIN)
+    result = _ray_render(job, str(tmp_path / "no-such-probe"), FrameCounts())
+    assert result.ok and result.archive and not (tmp_path / "driver").exists()
+    install_archive(result.archive, Path(job.out_dir))
+    assert (Path(job.out_dir) / "COMPLETE").is_file() and len(list((Path(job.out_dir) / "frames").iterdir())) == 3
