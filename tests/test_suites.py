@@ -138,3 +138,29 @@ def test_unknown_suite_name_lists_the_known_ones():
     with pytest.raises(SpecError) as info:
         load_suite("no-such-suite", resolve=standin.resolve_scene, versions=VERSIONS)
     assert "no suite named 'no-such-suite'" in str(info.value) and "known suites" in str(info.value)
+
+
+def test_render_suite_lists_the_shipped_ci_smoke_suite(capsys):
+    from benchmark.cli import main
+    assert main(["render-suite", "ci-smoke", "--list"]) == 0
+    lines = capsys.readouterr().out.strip().split("\n")
+    assert len(lines) == 5 and lines[-1].startswith("suite ci-smoke: 4 clips, hash ")
+    assert [line.split("\t")[0] for line in lines[:4]] == [
+        "wave-hover-10m", "walk-hover-10m", "wave-walker-legs-12m", "trees-wind-10m"]
+
+
+def test_render_suite_reports_a_bad_suite_with_file_line_and_key(tmp_path, capsys):
+    from benchmark.cli import main
+    path = write(tmp_path / "bad.yaml", "clips:\n  - id: a\n    scene: missing.yaml\n")
+    assert main(["render-suite", str(path), "--list"]) == 2
+    assert f"{path}:3: key 'clips[0].scene': scene file not found" in capsys.readouterr().err
+
+
+def test_every_shipped_suite_loads_with_the_real_resolver():
+    from benchmark.suites import SUITES_DIR
+    sizes = {}
+    for path in sorted(SUITES_DIR.glob("*-mini.yaml")) + [SUITES_DIR / "ci-smoke.yaml", SUITES_DIR / "uav-trials.yaml"]:
+        suite = load_suite(path)
+        sizes[suite.name] = len(suite.clips)
+        assert len(set(suite.clip_keys())) == len(suite.clips), f"{path}: two clips render the same thing"
+    assert sizes["uav-trials"] == 22 and sizes["ci-smoke"] == 4 and sizes["kth-like-mini"] == 12
