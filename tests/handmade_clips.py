@@ -28,10 +28,12 @@ class Figure:
     rate_hz: float = 1.2  # arm cycles per second (wave) or gait cycles (walk/run)
     active_from: int = 0  # the wave starts here; before it the figure stands still ("stand")
 
+    pan: int = 0  # pixels per frame the camera pans right (the ground moves left in the image)
+
     def pose(self, frame: int, fps: float) -> dict:
         """Joint positions in pixels at `frame`."""
         h, t = self.height, frame / fps
-        x = self.x + self.vx * frame
+        x = self.x + (self.vx - self.pan) * frame
         top = self.y - h
         shoulder = (x, top + 0.22 * h)
         waving = self.action == "wave_both" and frame >= self.active_from
@@ -76,18 +78,20 @@ class Figure:
 
 def write_clip(root: Path, clip_id: str, figures: list[Figure], *, num_frames: int = 30, fps: float = 15.0,
                size: tuple = (160, 120), conditions: dict | None = None, camera_x=None,
-               altitude_m: float = 12.0, seed: int = 0, flight_legs: list | None = None) -> Path:
-    """Write a complete clip folder `root/clip_id` and return it."""
+               altitude_m: float = 12.0, seed: int = 0, flight_legs: list | None = None, pan: int = 0) -> Path:
+    """Write a complete clip folder `root/clip_id` and return it; `pan` pans the camera (px/frame)."""
     width, height = size
+    for figure in figures:
+        figure.pan = pan
     clip = Path(root) / clip_id
     (clip / "frames").mkdir(parents=True)
     rng = np.random.default_rng(seed)
-    background = cv2.GaussianBlur(rng.integers(60, 200, (height, width, 3), dtype=np.uint8), (3, 3), 0)
+    ground = cv2.GaussianBlur(rng.integers(60, 200, (height, width + pan * num_frames, 3), dtype=np.uint8), (3, 3), 0)
     K = [[width * 0.8, 0.0, width / 2], [0.0, width * 0.8, height / 2], [0.0, 0.0, 1.0]]
     R = [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]]
     frames = []
     for index in range(num_frames):
-        image = background.copy()
+        image = ground[:, pan * index:pan * index + width].copy()
         for figure in figures:
             figure.draw(image, index, fps)
         cv2.imwrite(str(clip / "frames" / f"{index:06d}.png"), image)
@@ -96,7 +100,7 @@ def write_clip(root: Path, clip_id: str, figures: list[Figure], *, num_frames: i
         t_wc = (-np.asarray(R) @ centre).tolist()
         frames.append({
             "index": index, "time_s": index / fps, "camera": {"K": K, "R_wc": R, "t_wc": t_wc},
-            "H_to_prev": None if index == 0 else [[1.0, 0, 0], [0, 1.0, 0], [0, 0, 1.0]],
+            "H_to_prev": None if index == 0 else [[1.0, 0, float(pan)], [0, 1.0, 0], [0, 0, 1.0]],
             "persons": [figure.truth(index, fps) for figure in figures],
         })
     annotations = {

@@ -1,0 +1,1 @@
+"""Practitioner baselines in Python on OpenCV: background subtraction and dense flow, with periodicity."""
