@@ -52,7 +52,7 @@ def clip(tmp_path_factory):
     for f in ann["frames"]:
         with OpenEXR.File(str(out / "exr" / f"{f['index']:06d}.exr")) as exr:
             ids.append(np.asarray(exr.channels()[ann["exr_layers"]["instance_id"]].pixels).astype(np.int64))
-    return ann, np.stack(ids)
+    return ann, np.stack(ids), out
 
 
 def mask_box(mask):
@@ -73,7 +73,7 @@ def persons_by_id(ann, pid):
 
 
 def test_boxes_agree_with_the_instance_mask(clip):
-    ann, ids = clip
+    ann, ids, _ = clip
     ious_visible, ious_amodal = [], []
     for f, frame in enumerate(ann["frames"]):
         for p in frame["persons"]:
@@ -92,7 +92,7 @@ def test_boxes_agree_with_the_instance_mask(clip):
 
 
 def test_visible_hands_lie_in_the_dilated_mask(clip):
-    ann, ids = clip
+    ann, ids, _ = clip
     checked = 0
     kernel = np.ones((5, 5), np.uint8)
     for f, frame in enumerate(ann["frames"]):
@@ -123,7 +123,7 @@ def dominant_rate(signal, t, lo, hi):
 
 
 def test_rendered_wave_rate_equals_the_requested_rate(clip):
-    ann, ids = clip
+    ann, ids, _ = clip
     widths = []
     for f in range(len(ids)):
         ys, xs = np.nonzero(ids[f] == 1)
@@ -140,7 +140,7 @@ def test_rendered_wave_rate_equals_the_requested_rate(clip):
 @pytest.mark.parametrize("pid,speed,gait_range,stride_range", [(2, 1.4, (0.75, 1.2), (1.0, 1.8)),
                                                                (3, 2.5, (1.2, 1.9), (1.6, 3.0))])
 def test_walkers_and_runners_move_at_their_speed_with_human_gaits(clip, pid, speed, gait_range, stride_range):
-    ann, ids = clip
+    ann, ids, _ = clip
     persons = persons_by_id(ann, pid)
     pos = np.array([p["position_world"][:2] for p in persons])
     steps = np.linalg.norm(np.diff(pos, axis=0), axis=1) * FPS
@@ -179,3 +179,18 @@ def test_bad_actor_leaves_nothing_written(tmp_path):
     assert f"bad.yaml:{line}: key 'actors[2].action'" in str(err.value)
     assert "moonwalk" in str(err.value)
     assert not any(tmp_path.glob("clip*"))
+
+
+def test_preview_draws_the_truth_on_stills(clip, tmp_path):
+    import argparse
+    from generator.commands import preview
+    ann, _, out = clip
+    parser = argparse.ArgumentParser()
+    preview.add_arguments(parser)
+    assert preview.run(parser.parse_args([str(out), "--out", str(tmp_path), "--frames", "3"])) == 0
+    drawn = cv2.imread(str(tmp_path / "gt_000003.png"))
+    frame = cv2.imread(str(out / "frames" / "000003.png"))
+    scale = drawn.shape[0] // frame.shape[0]
+    x0, y0, x1, y1 = (int(v) * scale for v in ann["frames"][3]["persons"][0]["box_visible"])
+    up = cv2.resize(frame, None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST)
+    assert np.any(drawn[y0, x0:x1] != up[y0, x0:x1])        # the visible box's top edge is drawn
