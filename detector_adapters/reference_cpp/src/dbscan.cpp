@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <deque>
 #include <unordered_map>
 
 namespace refdet {
@@ -14,7 +13,7 @@ bool within(const cv::Point2d& a, const cv::Point2d& b, double eps, Metric metri
     return dx * dx + dy * dy <= eps * eps;
 }
 
-// Neighbour queries: all points within eps of point i (itself included), ascending.
+// Neighbour queries: all points within eps of point i (itself included), in no set order.
 class NeighbourIndex {
 public:
     NeighbourIndex(const std::vector<cv::Point2d>& pts, const DbscanOptions& opt)
@@ -45,7 +44,6 @@ public:
                 for (int j : it->second)
                     if (within(p, pts_[j], opt_.eps, opt_.metric)) out.push_back(j);
             }
-        std::sort(out.begin(), out.end());
     }
 
 private:
@@ -66,7 +64,7 @@ private:
 }  // namespace
 
 std::vector<int> dbscan(const std::vector<cv::Point2d>& points, const DbscanOptions& options) {
-    constexpr int kUnvisited = -2;
+    constexpr int kUnvisited = -2, kQueued = -3;
     const int n = static_cast<int>(points.size());
     std::vector<int> label(n, kUnvisited);
     const NeighbourIndex index(points, options);
@@ -79,18 +77,27 @@ std::vector<int> dbscan(const std::vector<cv::Point2d>& points, const DbscanOpti
             label[i] = kNoise;
             continue;
         }
+        // Breadth-first expansion. A point enters the queue at most once: noise reached
+        // from a core point becomes a border point at once; unvisited points are marked
+        // queued (later pushes of them would be no-ops in the textbook algorithm).
         const int cluster = next_cluster++;
         label[i] = cluster;
-        std::deque<int> seeds(neighbours.begin(), neighbours.end());
-        while (!seeds.empty()) {
-            const int q = seeds.front();
-            seeds.pop_front();
-            if (label[q] == kNoise) label[q] = cluster;  // border point
-            if (label[q] != kUnvisited) continue;
+        std::vector<int> queue;
+        auto enqueue = [&](const std::vector<int>& around) {
+            for (int q : around) {
+                if (label[q] == kNoise) label[q] = cluster;
+                else if (label[q] == kUnvisited) {
+                    label[q] = kQueued;
+                    queue.push_back(q);
+                }
+            }
+        };
+        enqueue(neighbours);
+        for (size_t head = 0; head < queue.size(); ++head) {
+            const int q = queue[head];
             label[q] = cluster;
             index.query(q, neighbours);
-            if (static_cast<int>(neighbours.size()) >= options.min_points)
-                seeds.insert(seeds.end(), neighbours.begin(), neighbours.end());
+            if (static_cast<int>(neighbours.size()) >= options.min_points) enqueue(neighbours);
         }
     }
     return label;

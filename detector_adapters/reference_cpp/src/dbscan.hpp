@@ -16,8 +16,10 @@ struct DbscanOptions {
 
 constexpr int kNoise = -1;
 
-// Cluster label per point: kNoise or 0..k-1. Points are visited in index order and each
-// neighbourhood in ascending index order, so the labels do not depend on the index used.
+// Cluster label per point: kNoise or 0..k-1. Clusters are numbered by their lowest-index
+// core point and grown one at a time, so a border point joins the lowest-numbered cluster
+// whose core reaches it: the labels depend on the points' order, never on the order a
+// neighbour query returns them in (grid and brute force give identical labels).
 std::vector<int> dbscan(const std::vector<cv::Point2d>& points, const DbscanOptions& options);
 
 }  // namespace refdet

@@ -19,14 +19,16 @@ namespace {
 const char* kUsage =
     "usage: wavebench-refdet (--frames DIR | --video FILE) [--fps F]\n"
     "                        [--preset NAME] [--config FILE] [--set KEY=VALUE] ...\n"
-    "                        [--no-timings] [--reference-path] [--threads N]\n"
+    "                        [--no-timings] [--reference-path] [--threads N] [--clock wall|cpu]\n"
     "       wavebench-refdet --dump-config [--preset/--config/--set ...]\n"
     "       wavebench-refdet --list-presets\n"
     "Presets, config files and --set apply in command-line order over the defaults\n"
     "(the paper's text). --fps is required with --frames; a video's stored rate is used\n"
     "when --fps is not given. --no-timings drops timings_ms (then the output is\n"
     "byte-identical between runs). --reference-path uses straightforward implementations\n"
-    "(brute-force DBSCAN, per-pixel box sums, no pyramid reuse, uncached DFT twiddles).\n";
+    "(brute-force DBSCAN, per-pixel box sums, no pyramid reuse, uncached DFT twiddles).\n"
+    "--clock cpu times stages by this thread's CPU time instead of the wall clock (default).\n"
+    "--threads sets OpenCV's thread count (default 1).\n";
 
 struct UsageError : std::runtime_error {
     using std::runtime_error::runtime_error;
@@ -37,6 +39,7 @@ struct Options {
     double fps = 0;
     bool fps_given = false, timings = true, reference = false, dump_config = false, list_presets = false;
     int threads = 1;
+    refdet::Clock clock = refdet::Clock::Wall;
 };
 
 double parse_fps(const std::string& text) {
@@ -54,6 +57,12 @@ int parse_threads(const std::string& text) {
     if (text.empty() || *end != '\0' || v < 1 || v > 64)
         throw UsageError("--threads: must be an integer in [1, 64], got '" + text + "'");
     return static_cast<int>(v);
+}
+
+refdet::Clock parse_clock(const std::string& text) {
+    if (text == "wall") return refdet::Clock::Wall;
+    if (text == "cpu") return refdet::Clock::ThreadCpu;
+    throw UsageError("--clock: must be wall or cpu, got '" + text + "'");
 }
 
 // Parses argv; applies presets, config files and settings onto `params` in order.
@@ -74,6 +83,7 @@ Options parse_arguments(int argc, char** argv, refdet::Params& params) {
         else if (arg == "--no-timings") o.timings = false;
         else if (arg == "--reference-path") o.reference = true;
         else if (arg == "--threads") o.threads = parse_threads(value());
+        else if (arg == "--clock") o.clock = parse_clock(value());
         else if (arg == "--dump-config") o.dump_config = true;
         else if (arg == "--list-presets") o.list_presets = true;
         else if (arg == "--help" || arg == "-h") { std::cout << kUsage; std::exit(0); }
@@ -94,7 +104,7 @@ int run(const Options& o, const refdet::Params& params) {
             throw UsageError(o.video + ": the video stores no usable frame rate; give --fps");
     }
     cv::setNumThreads(o.threads);
-    refdet::Pipeline pipeline(params, fps, {o.reference});
+    refdet::Pipeline pipeline(params, fps, {o.reference, o.clock});
     refdet::InputFrame frame;
     cv::Size size;
     while (source->next(frame)) {

@@ -37,10 +37,19 @@ void MotionImage::update(const cv::Mat& grey_t, const cv::Mat& grey_prev, const 
     cv::threshold(diff, diff, threshold, 0, cv::THRESH_TOZERO);
 
     history_.push_back(diff);
-    while (static_cast<int>(history_.size()) > params_.motion_lowpass_frames) history_.pop_front();
-    cv::Mat sum = cv::Mat::zeros(diff.size(), CV_16U);
-    for (const auto& d : history_) cv::add(sum, d, sum, cv::noArray(), CV_16U);
-    sum.convertTo(motion_, CV_8U, 1.0 / static_cast<double>(history_.size()));
+    if (history_.size() == 1) sum_ = cv::Mat::zeros(diff.size(), CV_16U);
+    if (use_integral_) {
+        cv::add(sum_, diff, sum_, cv::noArray(), CV_16U);  // running sum of the history
+        if (static_cast<int>(history_.size()) > params_.motion_lowpass_frames) {
+            cv::subtract(sum_, history_.front(), sum_, cv::noArray(), CV_16U);
+            history_.pop_front();
+        }
+    } else {
+        while (static_cast<int>(history_.size()) > params_.motion_lowpass_frames) history_.pop_front();
+        sum_ = cv::Mat::zeros(diff.size(), CV_16U);
+        for (const auto& d : history_) cv::add(sum_, d, sum_, cv::noArray(), CV_16U);
+    }
+    sum_.convertTo(motion_, CV_8U, 1.0 / static_cast<double>(history_.size()));
     if (params_.motion_blur_ksize > 1)
         cv::blur(motion_, motion_, cv::Size(params_.motion_blur_ksize, params_.motion_blur_ksize));
     if (params_.motion_cap < 255) cv::min(motion_, params_.motion_cap, motion_);

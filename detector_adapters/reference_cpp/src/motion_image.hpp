@@ -12,11 +12,12 @@ namespace refdet {
 
 class MotionImage {
 public:
-    // use_integral = false: the reference path, box sums by visiting every pixel.
+    // use_integral = false: the reference path, box sums by visiting every pixel and the
+    // temporal mean re-summed from the history each frame (not kept as a running sum).
     MotionImage(const Params& params, bool use_integral);
     // grey_t: frame t; grey_prev: frame t-1; t_to_prev: T_t^{t-1}.
     void update(const cv::Mat& grey_t, const cv::Mat& grey_prev, const cv::Matx33d& t_to_prev);
-    void reset() { history_.clear(); }
+    void reset() { history_.clear(); sum_.release(); }
 
     const cv::Mat& image() const { return motion_; }  // CV_8U, frame t-1 pixels
     // D at a frame t-1 pixel (0 outside the image).
@@ -28,6 +29,7 @@ private:
     const Params& params_;
     bool use_integral_;
     std::deque<cv::Mat> history_;  // thresholded diffs, newest last
+    cv::Mat sum_;  // CV_16U sum of history_
     cv::Mat motion_, integral_;
 };
 

@@ -2,25 +2,36 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <opencv2/imgproc.hpp>
 
 namespace refdet {
 namespace {
 
+// Stage times: wall-clock (steady) or this thread's CPU time (stable on a loaded machine).
 class StageClock {
 public:
-    StageClock() : last_(std::chrono::steady_clock::now()) {}
+    explicit StageClock(Clock kind) : kind_(kind), last_(now()) {}
     // Milliseconds since the previous lap (or construction).
     double lap() {
-        const auto now = std::chrono::steady_clock::now();
-        const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
-        last_ = now;
+        const double t = now();
+        const double ms = t - last_;
+        last_ = t;
         return ms;
     }
 
 private:
-    std::chrono::steady_clock::time_point last_;
+    double now() const {
+        if (kind_ == Clock::ThreadCpu) {
+            timespec ts{};
+            clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+            return ts.tv_sec * 1e3 + ts.tv_nsec / 1e6;
+        }
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    }
+    Clock kind_;
+    double last_;
 };
 
 int window_for(const Params& p, double fps) {
@@ -31,6 +42,7 @@ int window_for(const Params& p, double fps) {
 
 Pipeline::Pipeline(const Params& params, double fps, PathOptions path)
     : params_(params),
+      path_(path),
       fps_(fps),
       window_(window_for(params_, fps)),
       features_(params_, !path.reference),
@@ -49,7 +61,7 @@ void Pipeline::reset_history() {
 
 FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
     FrameResult out;
-    StageClock clock;
+    StageClock clock(path_.clock);
     cv::Mat grey;
     if (bgr.channels() == 1) grey = bgr.clone();
     else cv::cvtColor(bgr, grey, bgr.channels() == 4 ? cv::COLOR_BGRA2GRAY : cv::COLOR_BGR2GRAY);

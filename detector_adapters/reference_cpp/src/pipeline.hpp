@@ -29,8 +29,11 @@ struct FrameResult {
     StageTimes times;
 };
 
+enum class Clock { Wall, ThreadCpu };
+
 struct PathOptions {
-    bool reference = false;  // straightforward implementations instead of the fast ones
+    bool reference = false;     // straightforward implementations instead of the fast ones
+    Clock clock = Clock::Wall;  // what timings_ms measures
 };
 
 class Pipeline {
@@ -46,6 +49,7 @@ private:
     void reset_history();
 
     Params params_;
+    PathOptions path_;
     double fps_;
     int window_;
     FeatureTracker features_;
