@@ -3,8 +3,9 @@
 A *signal box* is the box of a track that is both periodic and stationary. In a frame,
 a signal box is
 - **correct** when it overlaps (positive intersection area) the upper-body box of a
-  person who is signalling in that frame and contains (borders included) one of that
-  person's hand points;
+  person who is signalling in that frame and contains one of that person's hands: a hand
+  point inside the box grown by HAND_MARGIN x the person's upper-body height (a hand is a
+  region about that size, not a point);
 - **on the signaller** when it is not correct but overlaps the body of a signalling person;
 - **false** otherwise: off the body of everyone who is signalling (on the ground, a tree,
   a walker, a person standing still).
@@ -17,14 +18,15 @@ from .truth import ClipTruth
 
 CORRECT, ON_SIGNALLER, FALSE = "correct", "on_signaller", "false"
 FRAME_IOU = 0.3  # frame-level matching threshold against upper-body boxes
+HAND_MARGIN = 0.1  # of the upper-body box height: how far outside a box a hand point may lie
 
 
 def overlaps(a, b) -> bool:
     return min(a[2], b[2]) > max(a[0], b[0]) and min(a[3], b[3]) > max(a[1], b[1])
 
 
-def contains(box, point) -> bool:
-    return box[0] <= point[0] <= box[2] and box[1] <= point[1] <= box[3]
+def contains(box, point, margin: float = 0.0) -> bool:
+    return (box[0] - margin <= point[0] <= box[2] + margin) and (box[1] - margin <= point[1] <= box[3] + margin)
 
 
 def iou(a, b) -> float:
@@ -40,8 +42,10 @@ def classify(box, signallers) -> str:
     """The class of one signal box given the frame's signalling persons."""
     on_body = False
     for person in signallers:
-        if overlaps(box, person.upper) and any(contains(box, hand) for hand in person.hands):
-            return CORRECT
+        if overlaps(box, person.upper):
+            margin = HAND_MARGIN * (person.upper[3] - person.upper[1])
+            if any(contains(box, hand, margin) for hand in person.hands):
+                return CORRECT
         on_body = on_body or overlaps(box, person.body)
     return ON_SIGNALLER if on_body else FALSE
 

@@ -5,7 +5,7 @@ import pytest
 
 from benchmark.detections import MalformedOutput, parse_lines
 from benchmark.leaderboard import summarize
-from benchmark.scoring import score_clip
+from benchmark.scoring import HAND_MARGIN, score_clip
 from benchmark.trials import leg_starts
 from benchmark.truth import ClipError, load_clip
 from handmade_clips import Figure, back_and_forth, write_clip
@@ -79,6 +79,15 @@ def test_box_on_the_body_without_a_hand_is_a_miss_not_a_false_positive(clips):
     legs = (person.body[0], person.upper[3] + 1.0, person.body[2], person.body[3])  # below the upper body
     s = score(truth, [line(t, legs) for t in range(FRAMES)])
     assert s["outcome"] == "miss" and s["false_alarms"] == 0
+
+
+def test_a_hand_counts_within_a_margin_of_the_box(clips):
+    truth = clips["wave"]
+    x0, y0, x1, y1 = upper(truth, 0)  # at frame 0 the arms are symmetric: the hands are its top corners
+    margin = HAND_MARGIN * (y1 - y0)
+    for shrink, outcome in ((0.5 * margin, "correct"), (1.5 * margin, "miss")):
+        box = (x0 + shrink, y0 + shrink, x1 - shrink, y1 - shrink)
+        assert score(truth, [line(0, box)] + [line(t) for t in range(1, FRAMES)])["outcome"] == outcome
 
 
 def test_correct_beats_false_in_the_clip_outcome_but_false_alarms_still_count(clips):
