@@ -22,6 +22,7 @@ import io
 import os
 import resource
 import shutil
+import signal
 import tarfile
 import tempfile
 import threading
@@ -180,16 +181,35 @@ def run_jobs(jobs: list[RenderJob], executor: str = "local", workers: int = 1,
         return []
     bars = Progress(jobs, progress)
     try:
-        if executor == "local":
-            return list(_run_local(jobs, workers, bars))
-        return list(_run_ray(jobs, workers, ray_address, bars))
+        with _sigterm_as_interrupt():
+            if executor == "local":
+                return list(_run_local(jobs, workers, bars))
+            return list(_run_ray(jobs, workers, ray_address, bars))
     finally:
         bars.close()
 
 
+@contextmanager
+def _sigterm_as_interrupt():
+    """While rendering, SIGTERM stops the run like Ctrl-C (workers stopped, nothing left running)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
 def _run_local(jobs: list[RenderJob], workers: int, bars: Progress) -> Iterable[RenderResult]:
     context = get_context("spawn")
-    with ProcessPoolExecutor(max_workers=workers, mp_context=context, max_tasks_per_child=1) as pool:
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, max_tasks_per_child=1)
+    try:
         futures = {pool.submit(render_job, job): job for job in jobs}
         pending = set(futures)
         while pending:
@@ -199,6 +219,22 @@ def _run_local(jobs: list[RenderJob], workers: int, bars: Progress) -> Iterable[
                 bars.finish(result)
                 yield result
             bars.poll()
+    except BaseException:
+        _interrupt_pool(pool)
+        raise
+    pool.shutdown(wait=True)
+
+
+def _interrupt_pool(pool: ProcessPoolExecutor) -> None:
+    """Stop an interrupted run: drop the queued clips and interrupt the running ones (each
+    worker's KeyboardInterrupt stops its Blender process; the .partial stays, to resume)."""
+    processes = list(getattr(pool, "_processes", {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            os.kill(process.pid, signal.SIGINT)
+    for process in processes:
+        process.join(timeout=30)
 
 
 def _future_result(future, job: RenderJob) -> RenderResult:

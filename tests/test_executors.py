@@ -3,7 +3,11 @@
 from __future__ import annotations
 
 import json
+import signal
+import subprocess
+import sys
 import textwrap
+import time
 from pathlib import Path
 
 import pytest
@@ -135,3 +139,36 @@ def test_a_ray_task_off_the_shared_disk_sends_its_clip_back_as_an_archive(suite_
     assert result.ok and result.archive and not (tmp_path / "driver").exists()
     install_archive(result.archive, Path(job.out_dir))
     assert (Path(job.out_dir) / "COMPLETE").is_file() and len(list((Path(job.out_dir) / "frames").iterdir())) == 3
+
+
+DRIVER = """\
+import sys
+sys.path.insert(0, {tests!r})
+import test_suites_standin as standin
+from benchmark.cache import render_suite
+from benchmark.suites import Versions, load_suite
+suite = load_suite({suite!r}, resolve=standin.resolve_scene, versions=Versions("0.1.0", "5.0.1"))
+render_suite(suite, workers=2, cache_dir={cache!r}, progress=False, renderer="test_suites_standin:render_scene")
+"""
+
+
+def test_sigterm_stops_the_run_and_the_rerun_renders_only_what_was_missing(suite_file, tmp_path):
+    path, log = suite_file
+    scene = path.parent.parent / "tiny.yaml"
+    scene.write_text(scene.read_text().replace("num_frames: 3", "num_frames: 12") + "seconds_per_frame: 0.25\n")
+    cache = tmp_path / "cache"
+    script = DRIVER.format(tests=str(Path(__file__).parent), suite=str(path), cache=str(cache))
+    process = subprocess.Popen([sys.executable, "-c", script], cwd=Path(__file__).parent.parent)
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not (len(list(cache.glob("clips/*/COMPLETE"))) >= 2
+                                               and list(cache.glob("clips/*.partial/frames/*.png"))):
+        time.sleep(0.05)  # until two clips are done and a third is part-way through
+    process.send_signal(signal.SIGTERM)
+    assert process.wait(timeout=20) != 0
+    finished = len(list(cache.glob("clips/*/COMPLETE")))
+    assert 2 <= finished < 4
+    assert not any(p.name.endswith(".partial") and (p / "COMPLETE").exists() for p in (cache / "clips").iterdir())
+    time.sleep(3.5)  # longer than one clip: a worker left running would log a render here
+    assert len(standin.rendered_names(log)) == finished
+    rerun = render(load(path), cache, workers=2)
+    assert len(rerun.rendered) == 4 - finished and len(standin.rendered_names(log)) == 4

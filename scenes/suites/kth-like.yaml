@@ -13,8 +13,8 @@ definitions:
     upper: {colour: [0.75, 0.12, 0.1], pattern: stripes, colour2: [0.95, 0.95, 0.9], length: long}
     lower: {colour: [0.12, 0.12, 0.3], length: long}
     headwear: {kind: cap, colour: [0.9, 0.9, 0.2]}
-  scale: &scale {flight: {mode: legs, a: [0.0, -7.5], b: [0.0, -4.0], speed_mps: 0.7, accel_mps2: 0.5, hover_s: 0.5}}
-  light: &light {light: {preset: late_afternoon}, camera: {exposure_ev: -0.7}}
+  scale: &scale {flight: {mode: legs, a: [0.0, -11.0], b: [0.0, -7.0], speed_mps: 0.7, accel_mps2: 0.5, hover_s: 0.5}}
+  light: &light {light: {preset: late_afternoon}, camera: {exposure_ev: -0.3}}
   wave: &wave {id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90}
   walk: &walk {id: 1, action: walk, path: [[-3.0, 0.5], [3.0, 0.5]]}
   run: &run {id: 1, action: run, path: [[-4.0, 0.8], [4.0, 0.8]]}

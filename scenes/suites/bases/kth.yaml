@@ -1,9 +1,10 @@
 # KTH analogue (paper Sec. IV-A): a static camera at person height, a plain homogeneous
-# background, 160x120 at 25 fps. The person stands 5 m in front of the camera.
+# background, 160x120 at 25 fps. The camera stands 3 m high, 9 m from the person, so the
+# whole body with both arms raised fits in the frame (about 50 px tall).
 seed: 1
 duration: 6.0
-camera: {sensor: custom, resolution: [160, 120], hfov_deg: 40, fps: 25, gimbal_pitch_deg: -20}
-flight: {mode: hover, a: [0.0, -5.0], altitude_m: 1.8, heading_deg: 90}
+camera: {sensor: custom, resolution: [160, 120], hfov_deg: 40, fps: 25, gimbal_pitch_deg: -19}
+flight: {mode: hover, a: [0.0, -9.0], altitude_m: 3.0, heading_deg: 90}
 world:
   extent_m: [300, 300]
   ground: {kind: dry_grass, detail: 0.1, contrast: 0.25}
