@@ -199,3 +199,12 @@ def test_python_adapter_process_writes_one_line_per_frame(clip_folder):
     assert record.ok and record.stdout_lines == 20 and record.detections.warnings == {}
     assert all(len(tracks) == 1 and tracks[0].is_signal for tracks in record.detections.frames)
     assert all(ms is not None for ms in record.detections.total_ms)
+
+
+def test_demo_runs_every_shipped_adapter_and_leaves_out_one_that_cannot_load(capsys):
+    from benchmark.commands.demo import shipped_adapters
+    registry = Registry()
+    registry._entry_points["broken"] = EntryPoint("broken", "no_such_module:Thing", GROUP)
+    names = [adapter.name for adapter in shipped_adapters(registry)]
+    assert {"oracle", "null", "mog2_periodic", "flow_periodic"} <= set(names) and "broken" not in names
+    assert "left out: adapter 'broken'" in capsys.readouterr().err

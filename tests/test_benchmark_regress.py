@@ -60,3 +60,13 @@ def test_bad_baseline_is_a_clear_error(tmp_path, scored, capsys):
     bad.write_text("{\n  \"rows\": [\n")
     assert wavebench(["regress", "--clips", str(clips), "--results", str(results), "--baseline", str(bad), "--no-run"]) == 2
     assert "bad.json:3: not valid JSON" in capsys.readouterr().err
+
+
+def test_leaderboard_is_rebuilt_from_stored_per_clip_results(tmp_path, scored, capsys):
+    clips, results, board = scored
+    (results / "tiny" / "leaderboard.json").unlink()
+    (results / "tiny" / "leaderboard.md").unlink()
+    assert wavebench(["leaderboard", "--clips", str(clips), "--results", str(results)]) == 0
+    assert json.loads((results / "tiny" / "leaderboard.json").read_text()) == board
+    assert "oracle (upper bound)" in capsys.readouterr().out
+    assert wavebench(["leaderboard", "--clips", str(clips), "--results", str(tmp_path)]) == 2
