@@ -180,7 +180,7 @@ def load_suite(name_or_path: str | Path, resolve: Resolver | None = None,
     name = data.get("name", path.stem)
     if not isinstance(name, str) or not CLIP_ID_PATTERN.match(name):
         raise doc.error(("name",), f"must be a short name of letters, digits, '.', '_' or '-', got {name!r}")
-    preset = _optional_str(doc, ("preset",))
+    preset = _suite_preset(doc)
     entries = data.get("clips")
     if not isinstance(entries, list) or not entries:
         raise doc.error(("clips",), "must be a non-empty list of clips or sweeps")
@@ -365,10 +365,10 @@ def doc_value(doc: SpecDocument, where: tuple) -> Any:
     return value
 
 
-def _optional_str(doc: SpecDocument, where: tuple) -> str | None:
-    value = doc.data.get(where[-1]) if len(where) == 1 else doc_value(doc, where)
+def _suite_preset(doc: SpecDocument) -> str | None:
+    value = doc.data.get("preset")
     if value is not None and not isinstance(value, str):
-        raise doc.error(where, f"must be a name, got {value!r}")
+        raise doc.error(("preset",), f"must be a render preset name such as draft or final, got {value!r}")
     return value
 
 
