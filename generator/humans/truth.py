@@ -41,10 +41,15 @@ def mask_box(mask: np.ndarray) -> list[float] | None:
     return [float(xs.min()), float(ys.min()), float(xs.max() + 1), float(ys.max() + 1)]
 
 
-def silhouette_pixels(uv: np.ndarray, z: np.ndarray, triangles: np.ndarray) -> int:
+def silhouette_pixels(uv: np.ndarray, z: np.ndarray, triangles: np.ndarray, cull_back: bool = True) -> int:
     """Pixels covered by the projected triangles if nothing occluded them and the image had
-    no edges (pixel centres inside a triangle count)."""
+    no edges. For a closed, consistently wound mesh the faces turned away from the camera lie
+    inside the outline of those turned towards it, so they are skipped (`cull_back`)."""
     front = np.all(z[triangles] > MIN_DEPTH_M, axis=1)
+    if cull_back:
+        a, b, c = (uv[triangles[:, k]] for k in range(3))
+        cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
+        front &= cross <= 0     # counter-clockwise in the world = clockwise with y down
     tris = triangles[front]
     if len(tris) == 0:
         return 0
@@ -70,7 +75,7 @@ def person_truth(*, person_id: int, instance_id: int, state, vertices: np.ndarra
     front = z > MIN_DEPTH_M
     mask = instance_ids == instance_id
     visible_px = int(mask.sum())
-    full_px = silhouette_pixels(uv, z, triangles)
+    full_px = silhouette_pixels(uv, z, triangles) if visible_px else 0
     hand_list = []
     for side in ("left", "right"):
         huv, hz = project_points(camera, np.asarray(hands[side], dtype=float)[None, :])
