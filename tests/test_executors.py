@@ -155,7 +155,7 @@ render_suite(suite, workers=2, cache_dir={cache!r}, progress=False, renderer="te
 def test_sigterm_stops_the_run_and_the_rerun_renders_only_what_was_missing(suite_file, tmp_path):
     path, log = suite_file
     scene = path.parent.parent / "tiny.yaml"
-    scene.write_text(scene.read_text().replace("num_frames: 3", "num_frames: 12") + "seconds_per_frame: 0.25\n")
+    scene.write_text(scene.read_text().replace("num_frames: 3", "num_frames: 8") + "seconds_per_frame: 0.2\n")
     cache = tmp_path / "cache"
     script = DRIVER.format(tests=str(Path(__file__).parent), suite=str(path), cache=str(cache))
     process = subprocess.Popen([sys.executable, "-c", script], cwd=Path(__file__).parent.parent)
@@ -168,7 +168,7 @@ def test_sigterm_stops_the_run_and_the_rerun_renders_only_what_was_missing(suite
     finished = len(list(cache.glob("clips/*/COMPLETE")))
     assert 2 <= finished < 4
     assert not any(p.name.endswith(".partial") and (p / "COMPLETE").exists() for p in (cache / "clips").iterdir())
-    time.sleep(3.5)  # longer than one clip: a worker left running would log a render here
+    time.sleep(2.0)  # longer than one clip: a worker left running would log a render here
     assert len(standin.rendered_names(log)) == finished
     rerun = render(load(path), cache, workers=2)
     assert len(rerun.rendered) == 4 - finished and len(standin.rendered_names(log)) == 4
