@@ -77,11 +77,11 @@ def breakdown(results: list[dict]) -> dict:
         groups = defaultdict(list)
         for r in results:
             groups[condition_value((r.get("conditions") or {}).get(key))].append(r)
-        out[key] = {value: _without_lists(summarize(members)) for value, members in sorted(groups.items(), key=_sort_key)}
+        out[key] = {value: _without_lists(summarize(members)) for value, members in sorted(groups.items(), key=condition_order)}
     return out
 
 
-def _sort_key(item):
+def condition_order(item):
     value = item[0]
     try:
         return (0, float(value), "")
@@ -177,7 +177,7 @@ def markdown(board: dict) -> str:
     if any(row["upper_bound"] for row in board["rows"]):
         lines += ["", f"Rows marked *(upper bound)* are not detectors: {UPPER_BOUND_NOTE}, to check the scorer."]
     for key in CONDITION_KEYS:
-        values = sorted({v for row in board["rows"] for v in row["breakdown"][key]}, key=lambda v: _sort_key((v,)))
+        values = sorted({v for row in board["rows"] for v in row["breakdown"][key]}, key=lambda v: condition_order((v,)))
         if len(values) < 2:
             continue
         lines += ["", f"## By {key}", "", "| adapter | " + " | ".join(values) + " |", "|---|" + "---|" * len(values)]

@@ -16,7 +16,7 @@ from .results import atomic_write_bytes, read_detection_lines
 from .scoring import CORRECT, FALSE, classify
 from .truth import ClipTruth
 
-TILE_WIDTH = 240
+TILE_WIDTH = 200
 SAMPLE_FRACTIONS = (0.25, 0.6, 0.95)
 COLOURS = {CORRECT: (255, 120, 0), FALSE: (0, 0, 255), "on_signaller": (0, 160, 255)}  # BGR
 
@@ -84,7 +84,7 @@ def write_preview(out_dir: Path, truth: ClipTruth, adapters: list[tuple[str, str
             tracks = None
         rows.append((label, tracks))
     image = render_preview(truth, rows)
-    ok, encoded = cv2.imencode(".jpg", image, [cv2.IMWRITE_JPEG_QUALITY, 85])
+    ok, encoded = cv2.imencode(".jpg", image, [cv2.IMWRITE_JPEG_QUALITY, 80])
     path = Path(out_dir) / "previews" / f"{truth.clip_id}.jpg"
     atomic_write_bytes(path, encoded.tobytes())
     return path

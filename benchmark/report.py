@@ -13,7 +13,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
-from .leaderboard import BREAKDOWN_COLUMNS, COLUMNS, UPPER_BOUND_NOTE, display_name, stamp_line  # noqa: E402
+from .leaderboard import BREAKDOWN_COLUMNS, COLUMNS, UPPER_BOUND_NOTE, condition_order, display_name, stamp_line  # noqa: E402
 from .results import atomic_write_bytes  # noqa: E402
 from .truth import CONDITION_KEYS  # noqa: E402
 
@@ -124,7 +124,7 @@ def page(board: dict, previews: list[str]) -> str:
     for name, title, _ in PLOTS:
         parts.append(f"<h3>{e(title)}</h3><img class='plot' src='plots/{name}' alt='{e(title)}'>")
     for key in CONDITION_KEYS:
-        values = sorted({v for row in board["rows"] for v in row["breakdown"][key]})
+        values = sorted({v for row in board["rows"] for v in row["breakdown"][key]}, key=lambda v: condition_order((v,)))
         for value in values:
             parts.append(f"<h3>{e(key)} = {e(value)}</h3>")
             parts.append(_table(board["rows"], BREAKDOWN_COLUMNS, lambda row, k=key, v=value: row["breakdown"][k].get(v)))

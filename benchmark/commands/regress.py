@@ -26,6 +26,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-run", action="store_true",
                         help="compare the existing <results>/<suite>/leaderboard.json instead of running")
     parser.add_argument("--timeout", type=float, help="per-clip timeout in seconds")
+    parser.add_argument("--verbose", action="store_true", help="print every comparison, not only regressions")
     parser.add_argument("--runtime-tolerance", type=float,
                         help="also fail when ms/frame grows by more than this fraction (e.g. 0.5)")
 
@@ -61,8 +62,9 @@ def run(args) -> int:
         print(f"wavebench regress: note: suite hash {current.get('suite_hash')} differs from the baseline's "
               f"{baseline.get('suite_hash')} (the suite or the generator changed)", file=sys.stderr)
     findings = compare(baseline, current, args.runtime_tolerance)
-    for finding in findings:
-        print(finding.line())
     regressions = [f for f in findings if f.regressed]
-    print(f"wavebench regress: {len(regressions)} regression(s) against {args.baseline}")
+    for finding in findings if args.verbose else regressions:
+        print(finding.line())
+    print(f"wavebench regress: {len(regressions)} regression(s) in {len(findings)} comparisons "
+          f"against {args.baseline}")
     return 1 if regressions else 0
