@@ -95,7 +95,8 @@ def run_adapters(clip_dirs: list[Path], adapters: list[Adapter], out_dir: Path, 
             result = clip_result(suite, truth, adapter, record)
             atomic_write_json(clip_result_path(out_dir, adapter.name, truth.clip_id), result)
             status = record.status if record.ok else f"{record.status}: {record.reason}"
-            _log(f"  {adapter.name:<28} {truth.clip_id:<28} {result['score']['outcome']:<16} {status}")
+            label = f"{adapter.name} (upper bound)" if adapter.uses_ground_truth else adapter.name
+            _log(f"  {label:<30} {truth.clip_id:<28} {result['score']['outcome']:<16} {status}")
             return result
 
         with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:

@@ -78,7 +78,7 @@ def test_killed_garbage_and_hanging_adapters_cost_their_clips_only(tmp_path, cli
     hangs = script_adapter(tmp_path, "hangs", HANGS, timeout_s=1.5)
     started = time.monotonic()
     code = wavebench(["run", "--clips", str(clip_folder), "--results", str(tmp_path / "results"),
-                      "--adapters", f"oracle,{killed},{garbage},{hangs},null"])
+                      "--adapters", f"oracle,{killed},{garbage},{hangs},null", "--jobs", "3"])
     elapsed = time.monotonic() - started
     assert code == 0
     assert elapsed < 30
