@@ -91,6 +91,22 @@ def test_boxes_agree_with_the_instance_mask(clip):
     assert np.mean(ious_amodal) >= 0.95
 
 
+def test_visible_fraction_is_one_when_nothing_hides_the_person(clip):
+    ann, ids, _ = clip
+    alone = []
+    for frame in ann["frames"]:
+        for p in frame["persons"]:
+            a = p["box_amodal"]
+            inside = a[0] >= 0 and a[1] >= 0 and a[2] <= ann["width"] and a[3] <= ann["height"]
+            apart = all(iou(a, q["box_amodal"]) == 0 for q in frame["persons"] if q["id"] != p["id"])
+            if inside and apart:
+                alone.append(p["visible_fraction"])
+            if not inside and p["box_visible"] is not None:
+                assert p["visible_fraction"] < 1.0
+    print(f"unoccluded person-frames: {len(alone)}, visible_fraction min {min(alone):.4f}")
+    assert len(alone) > 50 and min(alone) >= 0.99
+
+
 def test_visible_hands_lie_in_the_dilated_mask(clip):
     ann, ids, _ = clip
     checked = 0

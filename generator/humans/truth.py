@@ -6,12 +6,9 @@ t_wc, u ~ K @ X_cam, pixel (i, j) covers [i, i+1) x [j, j+1) and has its centre 
 """
 from __future__ import annotations
 
-import cv2
 import numpy as np
 
 MIN_DEPTH_M = 0.05
-SUBPIXEL_BITS = 4
-SUPERSAMPLE = 4        # the silhouette is rasterised on a 4x finer grid (edges cost 1/4 px)
 
 
 def project_points(camera: dict, points: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -42,28 +39,45 @@ def mask_box(mask: np.ndarray) -> list[float] | None:
 
 
 def silhouette_pixels(uv: np.ndarray, z: np.ndarray, triangles: np.ndarray, cull_back: bool = True) -> int:
-    """Pixels covered by the projected triangles if nothing occluded them and the image had
-    no edges. For a closed, consistently wound mesh the faces turned away from the camera lie
-    inside the outline of those turned towards it, so they are skipped (`cull_back`)."""
-    front = np.all(z[triangles] > MIN_DEPTH_M, axis=1)
+    """Pixels whose centre lies inside a projected triangle, as if nothing occluded the person
+    and the image had no edges: the same sampling as the instance-id pass (one ray through
+    each pixel centre). For a closed mesh the faces turned away from the camera lie inside
+    the outline of those turned towards it, so they are skipped (`cull_back`)."""
+    keep = np.all(z[triangles] > MIN_DEPTH_M, axis=1)
+    tri = uv[triangles]                                          # (T, 3, 2)
     if cull_back:
-        a, b, c = (uv[triangles[:, k]] for k in range(3))
-        cross = (b[:, 0] - a[:, 0]) * (c[:, 1] - a[:, 1]) - (b[:, 1] - a[:, 1]) * (c[:, 0] - a[:, 0])
-        front &= cross <= 0     # counter-clockwise in the world = clockwise with y down
-    tris = triangles[front]
-    if len(tris) == 0:
+        cross = _cross2(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
+        keep &= cross <= 0      # counter-clockwise in the world = clockwise with y down
+    tri = tri[keep]
+    if len(tri) == 0:
         return 0
-    lo = np.floor(uv[tris].reshape(-1, 2).min(axis=0)).astype(int) - 1
-    hi = np.ceil(uv[tris].reshape(-1, 2).max(axis=0)).astype(int) + 1
-    size = (hi - lo) * SUPERSAMPLE
-    if size[0] * size[1] > 4e7:
-        raise ValueError("a person covers an implausible area; is the camera inside them?")
-    canvas = np.zeros((size[1], size[0]), dtype=np.uint8)
-    scale = 1 << SUBPIXEL_BITS
-    pts = np.round(((uv[tris] - lo) * SUPERSAMPLE - 0.5) * scale).astype(np.int32)
-    for tri in pts:
-        cv2.fillConvexPoly(canvas, tri, 1, lineType=cv2.LINE_8, shift=SUBPIXEL_BITS)
-    return int(round(canvas.sum() / SUPERSAMPLE ** 2))
+    first = np.ceil(tri.min(axis=1) - 0.5).astype(np.int64)     # first pixel index with centre >= min
+    last = np.floor(tri.max(axis=1) - 0.5).astype(np.int64)
+    span = np.maximum(last - first + 1, 0).max(axis=1)
+    covered = []
+    for k in np.unique(np.minimum(np.maximum(span, 1), 1 << 12)):
+        group = span == k if k < (1 << 12) else span >= k
+        covered.append(_centres_inside(tri[group], first[group], last[group], int(k)))
+    ids = np.concatenate(covered)
+    return int(len(np.unique(ids)))
+
+
+def _cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def _centres_inside(tri: np.ndarray, first: np.ndarray, last: np.ndarray, k: int) -> np.ndarray:
+    """Linear ids (x + y * 2^20, offset to be non-negative) of pixel centres inside triangles
+    whose pixel box is at most k x k."""
+    off = np.stack(np.meshgrid(np.arange(k), np.arange(k), indexing="xy"), axis=-1).reshape(-1, 2)
+    pix = first[:, None, :] + off[None, :, :]                     # (T, k*k, 2)
+    valid = np.all(pix <= last[:, None, :], axis=2)
+    centre = pix + 0.5
+    e = [_cross2(tri[:, (i + 1) % 3][:, None] - tri[:, i][:, None], centre - tri[:, i][:, None])
+         for i in range(3)]
+    inside = valid & (((e[0] >= 0) & (e[1] >= 0) & (e[2] >= 0)) | ((e[0] <= 0) & (e[1] <= 0) & (e[2] <= 0)))
+    p = pix[inside] + (1 << 19)
+    return p[:, 0] + (p[:, 1] << 20)
 
 
 def person_truth(*, person_id: int, instance_id: int, state, vertices: np.ndarray,
