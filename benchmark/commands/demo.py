@@ -34,9 +34,15 @@ def demo_clips(args) -> tuple[list[Path], SuiteInfo]:
         from ..cache import ensure_rendered
         suite = suites.load_suite(DEMO_SUITE)
         return [Path(p) for p in ensure_rendered(suite)], SuiteInfo(suite.name, suite.hash)
+    from tqdm import tqdm
+
     from generator.api import render_scene
     print(f"wavebench demo: rendering {DEMO_SCENE.relative_to(REPO_ROOT)} into {DEMO_CLIP_DIR}", file=sys.stderr)
-    clip = Path(render_scene(DEMO_SCENE, DEMO_CLIP_DIR, preset=args.preset))
+    with tqdm(desc="frames", unit="frame", file=sys.stderr) as bar:
+        def progress(done: int, total: int, *_seconds: float) -> None:
+            bar.total = total
+            bar.update(done - bar.n)
+        clip = Path(render_scene(DEMO_SCENE, DEMO_CLIP_DIR, preset=args.preset, progress=progress))
     return [clip], SuiteInfo("demo", hash_of_clips([clip]))
 
 
