@@ -1,7 +1,7 @@
 """Executors: render a list of clip jobs, one clip per task, a fresh process per clip.
 
-- ``local`` (default): a process pool on this machine. Each worker process renders one
-  clip and exits (``max_tasks_per_child=1``), and the renderer itself starts a fresh
+- ``local`` (default): a process pool on this machine: at most ``workers`` processes,
+  each started for one clip and ended after it, and the renderer itself starts a fresh
   Blender process per clip, so no Blender state survives from one clip to the next.
 - ``ray``: one Ray task per clip on a cluster (``ray_address``) or on a local Ray
   instance; each task runs in a Ray worker that exits after it (``max_calls=1``). When the
@@ -29,10 +29,10 @@ import threading
 import time
 import traceback
 import uuid
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from contextlib import contextmanager
 from dataclasses import dataclass
 from multiprocessing import get_context
+from multiprocessing.connection import wait as connection_wait
 from pathlib import Path
 from typing import Callable, Iterable
 
@@ -207,41 +207,63 @@ def _sigterm_as_interrupt():
 
 
 def _run_local(jobs: list[RenderJob], workers: int, bars: Progress) -> Iterable[RenderResult]:
+    """At most `workers` clips at once, each in a new process that renders one clip and exits."""
     context = get_context("spawn")
-    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context, max_tasks_per_child=1)
+    queued = list(jobs)
+    running: dict = {}  # receiving end of the result pipe -> (process, job)
     try:
-        futures = {pool.submit(render_job, job): job for job in jobs}
-        pending = set(futures)
-        while pending:
-            done, pending = wait(pending, timeout=POLL_SECONDS, return_when=FIRST_COMPLETED)
-            for future in done:
-                result = _future_result(future, futures[future])
+        while queued or running:
+            while queued and len(running) < workers:
+                job = queued.pop(0)
+                receiver, sender = context.Pipe(duplex=False)
+                process = context.Process(target=_render_into_pipe, args=(job, sender), name=f"render-{job.clip_id}")
+                process.start()
+                sender.close()
+                running[receiver] = (process, job)
+            for receiver in connection_wait(list(running), timeout=POLL_SECONDS):
+                process, job = running.pop(receiver)
+                result = _receive(receiver, process, job)
                 bars.finish(result)
                 yield result
             bars.poll()
     except BaseException:
-        _interrupt_pool(pool)
+        _interrupt([process for process, _ in running.values()])
         raise
-    pool.shutdown(wait=True)
 
 
-def _interrupt_pool(pool: ProcessPoolExecutor) -> None:
-    """Stop an interrupted run: drop the queued clips and interrupt the running ones (each
-    worker's KeyboardInterrupt stops its Blender process; the .partial stays, to resume)."""
-    processes = list(getattr(pool, "_processes", {}).values())
-    pool.shutdown(wait=False, cancel_futures=True)
+def _render_into_pipe(job: RenderJob, sender) -> None:
+    """Body of a local worker process: one clip, its result sent back through the pipe."""
+    try:
+        sender.send(render_job(job))
+    except KeyboardInterrupt:  # the run was interrupted; the renderer has stopped Blender
+        pass
+    finally:
+        sender.close()
+
+
+def _receive(receiver, process, job: RenderJob) -> RenderResult:
+    try:
+        result = receiver.recv()
+    except EOFError:  # the worker died before sending a result (killed, out of memory)
+        process.join()
+        result = RenderResult(job.key, job.clip_id, False, True, 0.0, 0.0,
+                              f"worker process ended without a result (exit code {process.exitcode})")
+    receiver.close()
+    process.join()
+    return result
+
+
+def _interrupt(processes: list) -> None:
+    """Stop an interrupted run: interrupt the running clips (each worker's KeyboardInterrupt
+    stops its Blender process; the .partial stays, to resume); queued clips never start."""
     for process in processes:
         if process.is_alive():
             os.kill(process.pid, signal.SIGINT)
     for process in processes:
         process.join(timeout=30)
-
-
-def _future_result(future, job: RenderJob) -> RenderResult:
-    try:
-        return future.result()
-    except Exception as exc:  # the worker process died (killed, out of memory)
-        return RenderResult(job.key, job.clip_id, False, True, 0.0, 0.0, f"worker process failed: {exc!r}")
+        if process.is_alive():
+            process.kill()
+            process.join()
 
 
 # --- Ray -------------------------------------------------------------------------------

@@ -1,9 +1,9 @@
 # KTH analogue (paper Sec. IV-A): a static camera at person height, a plain homogeneous
 # background, 160x120 at 25 fps. The camera stands 3 m high, 9 m from the person, so the
-# whole body with both arms raised fits in the frame (about 50 px tall).
+# whole body with both arms raised fills about 70 of the 120 rows.
 seed: 1
 duration: 6.0
-camera: {sensor: custom, resolution: [160, 120], hfov_deg: 40, fps: 25, gimbal_pitch_deg: -19}
+camera: {sensor: custom, resolution: [160, 120], hfov_deg: 30, fps: 25, gimbal_pitch_deg: -13.5}
 flight: {mode: hover, a: [0.0, -9.0], altitude_m: 3.0, heading_deg: 90}
 world:
   extent_m: [300, 300]
