@@ -13,7 +13,7 @@ from .results import atomic_write_bytes, atomic_write_json
 from .truth import CONDITION_KEYS
 
 LEADERBOARD_SCHEMA = "wavebench-leaderboard/1"
-UPPER_BOUND_NOTE = "upper bound: reads the ground truth"
+UPPER_BOUND_NOTE = "it reads the ground truth; it checks the scorer and bounds every metric"
 
 
 def _ratio(num: float, den: float):
@@ -175,7 +175,7 @@ def markdown(board: dict) -> str:
         cells = [display_name(row), ", ".join(row["adapter_version"])] + [get(row["metrics"]) for _, get in COLUMNS]
         lines.append("| " + " | ".join(cells) + " |")
     if any(row["upper_bound"] for row in board["rows"]):
-        lines += ["", f"Rows marked *(upper bound)* are not detectors: {UPPER_BOUND_NOTE}, to check the scorer."]
+        lines += ["", f"Rows marked *(upper bound)* are not detectors: {UPPER_BOUND_NOTE}."]
     for key in CONDITION_KEYS:
         values = sorted({v for row in board["rows"] for v in row["breakdown"][key]}, key=lambda v: condition_order((v,)))
         if len(values) < 2:

@@ -14,7 +14,7 @@ def add_arguments(parser) -> None:
 
 def run(args) -> int:
     try:
-        clips, suite = resolve_source(args)
+        _, suite = resolve_source(args, render=False)
     except ClipError as exc:
         print(f"wavebench leaderboard: {exc}", file=sys.stderr)
         return 2

@@ -38,8 +38,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--previews", type=int, default=DEFAULT_MAX_PREVIEWS, help="clips with a preview image")
 
 
-def resolve_source(args) -> tuple[list[Path], SuiteInfo]:
-    """The clip folders and the suite's name and hash, from --suite or --clips."""
+def resolve_source(args, render: bool = True) -> tuple[list[Path], SuiteInfo]:
+    """The clip folders and the suite's name and hash, from --suite or --clips.
+
+    With `render=False` a suite is only loaded (for its name and hash) and no clip is listed.
+    """
     if args.clips is not None:
         clips = find_clips(args.clips)
         return clips, SuiteInfo(args.name or args.clips.resolve().name, hash_of_clips(clips))
@@ -51,6 +54,8 @@ def resolve_source(args) -> tuple[list[Path], SuiteInfo]:
     if ensure_rendered is None:
         from ..cache import ensure_rendered
     suite = suites.load_suite(args.suite)
+    if not render:
+        return [], SuiteInfo(suite.name, suite.hash)
     clips = ensure_rendered(suite, executor=getattr(args, "executor", "local"), workers=getattr(args, "workers", 1))
     return [Path(c) for c in clips], SuiteInfo(suite.name, suite.hash)
 
