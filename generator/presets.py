@@ -50,6 +50,6 @@ SHAKE_COMPONENTS_PER_AXIS = 6
 # for depth and instance ids. final: Cycles on the CPU.
 RENDER = {
     "draft": {"engine": "workbench", "samples": 1, "denoise": False, "max_bounces": 0},
-    "final": {"engine": "cycles", "samples": 4, "denoise": False, "max_bounces": 1},
+    "final": {"engine": "cycles", "samples": 2, "denoise": False, "max_bounces": 0},
 }
 WORKBENCH_AA = {1: "FXAA", 5: "5", 8: "8", 11: "11", 16: "16", 32: "32"}

@@ -1,14 +1,33 @@
-"""The camera's sensor: exposure, optical blur, read noise, 8-bit quantisation, compression.
+"""The camera's sensor: auto exposure, optical blur, read noise, 8-bit quantisation, compression.
 
 Plain Python (numpy, OpenCV). Input is the renderer's linear RGB; output the 8-bit sRGB
 frame stored as PNG. Noise is drawn per frame from the scene seed (stream "sensor").
 """
 from __future__ import annotations
 
+import math
+
 import cv2
 import numpy as np
 
 from generator.seeding import rng_for
+
+
+# Auto exposure: the camera scales light so that sunlit grass under any light has the
+# brightness it has under the "sunny" preset (ground radiance luminance ~1.33 render units).
+AUTO_EXPOSURE_LUMINANCE = 1.33
+REC709_LUMA = np.array([0.2126, 0.7152, 0.0722])
+
+
+def ground_radiance(light: dict) -> np.ndarray:
+    """RGB radiance of a white diffuse ground lit by the sun and a uniform sky (render units)."""
+    sun = light["sun_strength"] * math.sin(math.radians(light["sun_elevation_deg"])) / math.pi
+    return sun * np.array(light["sun_colour"]) + light["sky_strength"] * np.array(light["sky_colour"])
+
+
+def auto_exposure(light: dict) -> float:
+    """The gain that brings open ground under `light` to the reference brightness."""
+    return AUTO_EXPOSURE_LUMINANCE / max(float(REC709_LUMA @ ground_radiance(light)), 1e-6)
 
 
 def srgb_encode(linear: np.ndarray) -> np.ndarray:

@@ -75,8 +75,8 @@ SCHEMA: dict = {
             "detail": Field(NUMBER, 1.0, min=0, max=5, help="density of small features (flowers, clover, bare spots)"),
             "contrast": Field(NUMBER, 1.0, min=0, max=4),
         },
-        "trees": _vegetation(0, [5.0, 9.0], 5.0, 5.0),
-        "bushes": _vegetation(0, [0.6, 1.6], 3.5, 3.0),
+        "trees": _vegetation(0, [5.0, 9.0], 3.0, 4.0),
+        "bushes": _vegetation(0, [0.6, 1.6], 1.5, 2.5),
         "rocks": {
             "count": Field(INTEGER, 0, min=0, max=500),
             "radius_m": Field(NUMBER, 12.0, min=0.5, max=1000, help="scattered within this radius of the centre"),
@@ -111,7 +111,7 @@ SCHEMA: dict = {
         "fps": Field(NUMBER, 30.0, min=1, max=240),
         "hfov_deg": Field(NUMBER, min=5, max=150, nullable=True, help="horizontal field of view"),
         "gimbal_pitch_deg": Field(NUMBER, -60.0, min=-90, max=-5, help="-90 looks straight down"),
-        "exposure_ev": Field(NUMBER, 0.0, min=-6, max=6),
+        "exposure_ev": Field(NUMBER, 0.0, min=-6, max=6, help="relative to auto exposure on open ground"),
     },
     "flight": {
         "mode": Field(TEXT, "legs", choices=("legs", "waypoints", "hover")),

@@ -1,10 +1,14 @@
-"""Sun and sky: a sun lamp and a uniform sky for Cycles, the same direction for Workbench's shadows."""
+"""Sun and sky: a sun lamp for Cycles, the sky's radiance (a term of every material), and the
+matching brightness for Workbench drafts."""
 from __future__ import annotations
 
 import math
 
 import bpy
+import numpy as np
 from mathutils import Vector
+
+from generator import sensor
 
 
 def sun_direction(light: dict) -> Vector:
@@ -21,25 +25,19 @@ def add_sun_and_sky(scene: bpy.types.Scene, light: dict) -> None:
     sun = bpy.data.objects.new("sun", data)
     sun.rotation_euler = sun_direction(light).to_track_quat("Z", "Y").to_euler()   # the lamp shines along -z
     scene.collection.objects.link(sun)
+    # The sky lights the ground through the materials' sky term (generator.blender.materials);
+    # the world itself is dark so Cycles never samples it (the camera never sees it either:
+    # the spec checks that every image corner sees the ground).
     world = bpy.data.worlds.new("sky")
     world.use_nodes = True
     background = world.node_tree.nodes["Background"]
     background.inputs["Color"].default_value = (*light["sky_colour"], 1.0)
-    background.inputs["Strength"].default_value = light["sky_strength"]
+    background.inputs["Strength"].default_value = 0.0
     world.color = light["sky_colour"]
     scene.world = world
 
 
-def ground_irradiance_gain(light: dict) -> float:
-    """Radiance of a white diffuse ground under this light (sun + uniform sky), in render units.
-
-    Workbench shows albedo under a studio light; multiplying its output by this gain brings
-    draft frames to the brightness of final (Cycles) frames."""
-    sun = light["sun_strength"] * math.sin(math.radians(light["sun_elevation_deg"])) / math.pi
-    return sun + light["sky_strength"]
-
-
-def workbench_shadow_intensity(light: dict) -> float:
-    """How dark Workbench's shadows are: the sky's share of the light on the ground."""
-    sun = light["sun_strength"] * math.sin(math.radians(light["sun_elevation_deg"])) / math.pi
-    return sun / (sun + light["sky_strength"] + 1e-9)
+def draft_gain(light: dict) -> np.ndarray:
+    """Workbench (flat lighting) shows albedo; multiplying it by the ground's radiance brings
+    draft frames to the brightness of sunlit ground in final (Cycles) frames."""
+    return sensor.ground_radiance(light).astype(np.float32)

@@ -16,10 +16,15 @@ def image_from_array(name: str, rgb: np.ndarray) -> bpy.types.Image:
     return image
 
 
-def textured_material(name: str, image: bpy.types.Image) -> bpy.types.Material:
-    """Diffuse BSDF with the image as albedo, read through the mesh's UV map (repeat)."""
+def textured_material(name: str, image: bpy.types.Image, sky_radiance: tuple) -> bpy.types.Material:
+    """Albedo from the image (through the mesh's UV map, repeating), lit by the sun through a
+    diffuse BSDF and by the sky as a noise-free term: a uniform sky of radiance L makes a
+    Lambertian surface of albedo a glow with radiance a * L. (Sampling the sky as a light
+    costs thousands of spurious FAST corners per frame at the few samples we can afford;
+    the price is that the sky fill is not occluded under trees.)"""
     material = bpy.data.materials.new(name)
     material.use_nodes = True
+    material.cycles.emission_sampling = "NONE"      # the sky term lights nothing else
     nodes, links = material.node_tree.nodes, material.node_tree.links
     nodes.clear()
     tex = nodes.new("ShaderNodeTexImage")
@@ -27,8 +32,17 @@ def textured_material(name: str, image: bpy.types.Image) -> bpy.types.Material:
     tex.interpolation = "Linear"
     tex.extension = "REPEAT"
     bsdf = nodes.new("ShaderNodeBsdfDiffuse")
-    out = nodes.new("ShaderNodeOutputMaterial")
     links.new(tex.outputs["Color"], bsdf.inputs["Color"])
-    links.new(bsdf.outputs["BSDF"], out.inputs["Surface"])
+    sky = nodes.new("ShaderNodeVectorMath")
+    sky.operation = "MULTIPLY"
+    sky.inputs[1].default_value = sky_radiance
+    links.new(tex.outputs["Color"], sky.inputs[0])
+    glow = nodes.new("ShaderNodeEmission")
+    links.new(sky.outputs["Vector"], glow.inputs["Color"])
+    add = nodes.new("ShaderNodeAddShader")
+    links.new(bsdf.outputs["BSDF"], add.inputs[0])
+    links.new(glow.outputs["Emission"], add.inputs[1])
+    out = nodes.new("ShaderNodeOutputMaterial")
+    links.new(add.outputs["Shader"], out.inputs["Surface"])
     nodes.active = tex                              # Workbench shows the active image texture
     return material

@@ -1,6 +1,8 @@
 """Render engines and passes: one call renders a frame and returns colour, depth and ids.
 
-final: Cycles on the CPU renders the colour. draft: Workbench renders the colour.
+final: Cycles on the CPU renders the colour (sun with cast shadows, sky fill).
+draft: Workbench renders unlit albedo, scaled by the light's ground radiance so that a
+draft frame is as bright as a final one (no cast shadows, no shading).
 In both, a second scene that shares every object ("gt": Cycles, 1 sample, no bounces,
 a near-point pixel filter) renders the ground-truth passes, so both presets define depth
 and instance id identically: at the pixel centre, of the first surface the ray hits.
@@ -61,18 +63,17 @@ def _cycles(scene: bpy.types.Scene, samples: int, denoise: bool, bounces: int, s
     scene.render.use_persistent_data = True
 
 
-def _workbench(scene: bpy.types.Scene, samples: int, light: dict) -> None:
+def _workbench(scene: bpy.types.Scene, samples: int) -> None:
+    """Draft colour: unlit albedo (no cast shadows, no shading), anti-aliased."""
     scene.render.engine = "BLENDER_WORKBENCH"
     scene.display.render_aa = WORKBENCH_AA[samples]
     shading = scene.display.shading
-    shading.light = "STUDIO"
+    shading.light = "FLAT"                       # albedo as is; Renderer scales it by the light
     shading.color_type = "TEXTURE"
-    shading.show_shadows = True
-    shading.shadow_intensity = light_setup.workbench_shadow_intensity(light)
+    shading.show_shadows = False
     shading.show_cavity = False
     shading.show_object_outline = False
     shading.show_specular_highlight = False
-    scene.display.light_direction = tuple(light_setup.sun_direction(light))
 
 
 def _flat_material() -> bpy.types.Material:
@@ -108,10 +109,10 @@ class Renderer:
         _common(scene, width, height, self.colour_exr)
         if render["engine"] == "cycles":
             _cycles(scene, render["samples"], render["denoise"], render["max_bounces"], spec["seed"])
-            self.gain = 1.0
+            self.gain = np.ones(3, np.float32)
         else:
-            _workbench(scene, render["samples"], spec["light"])
-            self.gain = light_setup.ground_irradiance_gain(spec["light"])
+            _workbench(scene, render["samples"])
+            self.gain = light_setup.draft_gain(spec["light"])
         scene.view_layers[0].use_pass_z = False
         self.gt_scene = self._gt_scene(scene, width, height)
 
@@ -141,5 +142,5 @@ class Renderer:
         bpy.ops.render.render(write_still=True, scene=self.gt_scene.name)
         colour = read_exr(self.colour_exr)["Combined"][..., :3].astype(np.float32)
         gt = read_exr(self.gt_exr)
-        return RenderedFrame(colour * np.float32(self.gain), gt["Depth"].astype(np.float32),
+        return RenderedFrame(colour * self.gain, gt["Depth"].astype(np.float32),
                              np.rint(gt["Object Index"]).astype(np.uint32))

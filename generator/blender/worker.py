@@ -88,6 +88,7 @@ def render_clip(partial: Path) -> None:
     add_sun_and_sky(scene, spec["light"])
     cam = blender_camera.add_camera(scene, K, width, height)
     people = load_people(spec)
+    exposure_gain = sensor.auto_exposure(spec["light"])
     if people is not None:
         write_atomic(partial / "gt" / "persons_meta.json",
                      lambda p: p.write_text(json.dumps(people.persons_meta())))
@@ -102,7 +103,8 @@ def render_clip(partial: Path) -> None:
             if people is not None:
                 people.pose_frame(frame)
             out = renderer.render(frame)
-            rgb = sensor.expose(out.colour, spec["sensor"], spec["camera"]["exposure_ev"], 1.0, spec["seed"], frame)
+            rgb = sensor.expose(out.colour, spec["sensor"], spec["camera"]["exposure_ev"], exposure_gain,
+                                spec["seed"], frame)
             name = frame_name(frame - first)
             write_atomic(partial / "frames" / f"{name}.png", lambda p: write_png(p, rgb))
             write_atomic(partial / "exr" / f"{name}.exr", lambda p: write_exr(p, out.depth, out.instance_id))

@@ -47,32 +47,34 @@ def _attach(obj: bpy.types.Object, pass_index: int, parent: bpy.types.Object) ->
 
 def build_world(spec: dict, collection) -> BuiltWorld:
     seed, w = spec["seed"], spec["world"]
+    sky = tuple(c * spec["light"]["sky_strength"] for c in spec["light"]["sky_colour"])
+
+    def material(name: str, albedo: np.ndarray) -> bpy.types.Material:
+        return materials.textured_material(name, materials.image_from_array(name, albedo), sky)
+
     ground_cfg = w["ground"]
     size = texture.ground_size(ground_cfg["texel_m"])
     albedo = texture.grass(rng_for(seed, "ground"), ground_cfg["kind"], ground_cfg["texel_m"],
                            ground_cfg["detail"], ground_cfg["contrast"], size)
-    grass = materials.textured_material("grass", materials.image_from_array("grass", albedo))
+    grass = material("grass", albedo)
     ground = meshes.mesh_object("ground", meshes.ground(w["extent_m"], ground_cfg["texel_m"], size), grass, collection)
     ground.pass_index = ID_GROUND
     built = BuiltWorld(spec)
     textures = rng_for(seed, "textures")
-    dirt = materials.textured_material("dirt", materials.image_from_array(
-        "dirt", texture.flat_noise(textures, DIRT, 0.35, 2.0, 256)))
+    dirt = material("dirt", texture.flat_noise(textures, DIRT, 0.35, 2.0, 256))
     for i, path in enumerate(w["paths"]["items"]):
         strip = meshes.mesh_object(f"path-{i}", meshes.path_strip(path["start"], path["end"], path["width_m"], 2.5),
                                    dirt, collection)
         strip.pass_index = ID_PATHS + i
-    rock_material = materials.textured_material("rock", materials.image_from_array(
-        "rock", texture.flat_noise(textures, ROCK, 0.3, 6.0, 128)))
+    rock_material = material("rock", texture.flat_noise(textures, ROCK, 0.3, 6.0, 128))
     for i, item in enumerate(w["rocks"]["items"]):
         obj = meshes.mesh_object(f"rock-{i}", meshes.rock(item["size_m"], np.random.default_rng(item["shape_seed"])),
                                  rock_material, collection)
         obj.location = (*item["position"], 0.0)
         obj.rotation_euler = (0.0, 0.0, math.radians(item["yaw_deg"]))
         obj.pass_index = ID_ROCKS + i
-    leaves = materials.textured_material("leaves", materials.image_from_array("leaves", texture.leaves(textures)))
-    bark = materials.textured_material("bark", materials.image_from_array(
-        "bark", texture.flat_noise(textures, BARK, 0.4, 3.0, 128)))
+    leaves = material("leaves", texture.leaves(textures))
+    bark = material("bark", texture.flat_noise(textures, BARK, 0.4, 3.0, 128))
     wind_direction = math.radians(w["wind"]["direction_deg"])
     axis = (-math.sin(wind_direction), math.cos(wind_direction), 0.0)   # z x wind: tilts the top downwind
     for kind, first_id, bush in (("trees", ID_TREES, False), ("bushes", ID_BUSHES, True)):
