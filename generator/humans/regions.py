@@ -60,10 +60,12 @@ def vertex_regions(body, look: dict) -> np.ndarray:
 
 
 def face_regions(vertex_region: np.ndarray, polygons: list[list[int]]) -> np.ndarray:
-    """Majority region of each polygon's corners (ties: the first corner's)."""
-    out = np.empty(len(polygons), dtype=np.int64)
+    """Majority region of each polygon's corners (ties: the earliest corner's region)."""
+    width = max(len(p) for p in polygons)
+    corners = np.full((len(polygons), width), -1, dtype=np.int64)
     for k, poly in enumerate(polygons):
-        r = vertex_region[poly]
-        vals, counts = np.unique(r, return_counts=True)
-        out[k] = vals[np.argmax(counts)] if counts.max() > 1 else r[0]
-    return out
+        corners[k, :len(poly)] = poly
+    regions = np.where(corners >= 0, vertex_region[np.maximum(corners, 0)], -1 - np.arange(width))
+    counts = (regions[:, :, None] == regions[:, None, :]).sum(axis=2)
+    best = np.argmax(counts, axis=1)
+    return regions[np.arange(len(polygons)), best]
