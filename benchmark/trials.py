@@ -18,6 +18,7 @@ import numpy as np
 
 MAX_TRIES = 2  # the first waving leg and one retry
 MIN_LEG_S = 1.0  # direction changes shorter than this are camera jitter, not a new leg
+ARRIVAL_TOLERANCE = 0.005  # of the path's extent: how close to the waypoint counts as arrived
 HOVER_SPEED_M_S = 0.1  # slower than this along the leg axis is a hover (belongs to the current leg)
 
 
@@ -68,10 +69,15 @@ def leg_starts(truth) -> list[int]:
 
 
 def _turning_frame(raw: np.ndarray, before: list, after: list, width: int) -> int:
-    """The first frame at the far end of the turn (arrival at the waypoint), on the raw path."""
+    """The first frame at the far end of the turn (arrival at the waypoint), on the raw path.
+
+    Arrival: the first frame within ARRIVAL_TOLERANCE x the path's extent of the farthest
+    point, so that jitter during a hover at the waypoint does not move the boundary.
+    """
     lo, hi = max(0, before[2] - width), min(len(raw), after[1] + width + 1)
     window = raw[lo:hi] * before[0]
-    return lo + int(np.argmax(window))
+    tolerance = ARRIVAL_TOLERANCE * float(raw.max() - raw.min())
+    return lo + int(np.argmax(window >= window.max() - tolerance))
 
 
 def score_trial(truth, classes_per_frame) -> dict | None:

@@ -203,6 +203,16 @@ def test_trial_legs_from_the_camera_path_and_outcomes(tmp_path):
     assert walker["outcome"] == "failure" and "false positive" in walker["reason"]
 
 
+def test_a_hover_at_the_waypoint_belongs_to_the_next_leg(tmp_path):
+    def with_hover(t):  # A -> B in 3 s, hover 1 s at B, back to A in 3 s
+        return 10.0 * min(t, 3.0) / 3.0 - 10.0 * max(0.0, min(t - 4.0, 3.0)) / 3.0
+    truth = load_clip(write_clip(tmp_path, "hover-at-b", [Figure(1, "wave_both", 80, 90, active_from=60)],
+                                 num_frames=105, fps=FPS, camera_x=with_hover))
+    assert leg_starts(truth) == [0, 45]
+    trial = score(truth, [line(t, upper(truth, t)) if t >= 62 else line(t) for t in range(105)])["trial"]
+    assert (trial["gesture_leg"], trial["tries"], trial["outcome"]) == (2, 1, "success")
+
+
 def test_trial_without_subject_and_explicit_legs(tmp_path):
     truth = trial_clip(tmp_path, "empty", [Figure(2, "walk", 10, 60, vx=0.5)])
     assert score(truth, [line(t) for t in range(120)])["trial"]["outcome"] == "success"
