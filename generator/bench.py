@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import shutil
 import sys
@@ -80,17 +81,22 @@ def print_corners(scenes: list, preset: str, frames: int, work: Path) -> None:
 
 def bench_preset(scene: Path, preset: str, frames: int, work: Path, overrides: dict) -> dict:
     seconds: list = []
+    cpu: list = []
     started = time.perf_counter()
 
     def progress(done, total, *frame_seconds):
-        seconds.extend(frame_seconds)
+        if frame_seconds:
+            seconds.append(frame_seconds[0])
+            cpu.append(frame_seconds[1])
 
     clip = render_scene(scene, work / preset, preset=preset, frames=(0, frames), overrides=overrides,
                         progress=progress)
     wall = time.perf_counter() - started
     steady = seconds[1:] or seconds
+    steady_cpu = cpu[1:] or cpu
     corners = [fast_corners(p) for p in sorted((clip / "frames").glob("*.png"))]
-    return {"clip": clip, "s_per_frame": float(np.mean(steady)), "first_frame_s": seconds[0],
+    return {"clip": clip, "s_per_frame": float(np.mean(steady)), "cpu_per_frame": float(np.mean(steady_cpu)),
+            "first_frame_s": seconds[0],
             "setup_s": wall - sum(seconds), "corners": corners}
 
 
@@ -110,7 +116,9 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     overrides = {"camera": {"resolution": [640, 480]}, "duration": max(3.0, args.frames / 30 + 0.5)}
     args.keep.mkdir(parents=True, exist_ok=True)
-    print(f"bench-render: {args.scene.name}, 640x480, {args.frames} frames per preset")
+    load = os.getloadavg()[0]
+    print(f"bench-render: {args.scene.name}, 640x480, {args.frames} frames per preset; "
+          f"load average {load:.1f} on {os.cpu_count()} cores (wall times assume an otherwise idle machine)")
     with tempfile.TemporaryDirectory(prefix="wavebench-bench-") as tmp:
         for preset in args.presets.split(","):
             before = resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss
@@ -119,7 +127,8 @@ def main(argv: list[str] | None = None) -> int:
             still = args.keep / f"{preset}-frame.png"
             shutil.copy(r["clip"] / "frames" / "000001.png", still)
             per_360 = np.mean(r["corners"]) * 360 / 480
-            print(f"  {preset:5s}: {r['s_per_frame']:.3f} s/frame (first frame {r['first_frame_s']:.2f} s, "
+            print(f"  {preset:5s}: {r['s_per_frame']:.3f} s/frame wall, {r['cpu_per_frame']:.3f} CPU-s/frame "
+                  f"(first frame {r['first_frame_s']:.2f} s, "
                   f"set-up {r['setup_s']:.1f} s), peak memory {peak_mb:.0f} MB (worker process), "
                   f"FAST(30) {np.mean(r['corners']):.0f}/frame = {per_360:.0f} per 640x360; frame: {still}")
     return 0

@@ -35,17 +35,21 @@ class ListOf:
     help: str = ""
 
 
+def _num(value: float) -> str:
+    return str(int(value)) if float(value).is_integer() else f"{value:g}"
+
+
 def _describe(field: Field) -> str:
     if field.choices:
         return "one of " + ", ".join(map(str, field.choices))
     kind = {NUMBER: "a number", INTEGER: "a whole number", BOOLEAN: "true or false",
             TEXT: "text", VECTOR: f"a list of {field.length or 'some'} numbers"}[field.kind]
     if field.min is not None and field.max is not None:
-        kind += f" between {field.min:g} and {field.max:g}"
+        kind += f" between {_num(field.min)} and {_num(field.max)}"
     elif field.min is not None:
-        kind += f" >= {field.min:g}"
+        kind += f" >= {_num(field.min)}"
     elif field.max is not None:
-        kind += f" <= {field.max:g}"
+        kind += f" <= {_num(field.max)}"
     return kind
 
 
@@ -117,3 +121,26 @@ def check_list(doc: SpecDocument, path: KeyPath, node: ListOf, data: Any) -> lis
     if not isinstance(data, list) or len(data) < node.min_items:
         raise doc.error(path, f"must be a list of at least {node.min_items} entries, got {data!r}")
     return [check(doc, path + (i,), node.item, item) for i, item in enumerate(data)]
+
+
+def _default_text(field: Field) -> str:
+    if field.default is None:
+        return "null" if field.nullable else "-"
+    if isinstance(field.default, bool):
+        return str(field.default).lower()
+    return str(field.default)
+
+
+def reference_rows(schema: dict, prefix: str = "") -> list[str]:
+    """Markdown table rows `| key | type | default | meaning |` for every key of `schema`."""
+    rows = []
+    for key, node in schema.items():
+        name = f"{prefix}{key}"
+        if isinstance(node, Field):
+            rows.append(f"| `{name}` | {_describe(node)} | {_default_text(node)} | {node.help} |")
+        elif isinstance(node, ListOf):
+            rows.append(f"| `{name}` | list | null | {node.help} |")
+            rows += reference_rows(node.item, f"{name}[]." )
+        else:
+            rows += reference_rows(node, f"{name}.")
+    return rows

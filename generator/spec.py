@@ -18,7 +18,7 @@ from typing import Any
 from generator import __version__, presets, shake, world
 from generator.camera import camera_pose, intrinsics, image_corner_rays
 from generator.flight import flight_state
-from generator.schema import BOOLEAN, INTEGER, NUMBER, TEXT, VECTOR, Field, ListOf, check
+from generator.schema import BOOLEAN, INTEGER, NUMBER, TEXT, VECTOR, Field, ListOf, check, reference_rows
 from generator.seeding import rng_for
 from generator.spec_errors import SpecDocument, SpecError, load_yaml, parse_yaml_text
 
@@ -151,6 +151,11 @@ SCHEMA: dict = {
     },
 }
 PLUGIN_KEYS = ("actors",)
+
+
+def reference_table() -> str:
+    """The key reference of docs/scene-format.md, generated from SCHEMA (the one source)."""
+    return "\n".join(["| key | type | default | meaning |", "|---|---|---|---|", *reference_rows(SCHEMA)])
 
 
 def merge(base: Any, extra: Any) -> Any:
@@ -319,3 +324,7 @@ def flight_conditions(spec: dict) -> dict:
 
 __all__ = ["SCHEMA", "SpecError", "resolve_scene", "resolve_text", "resolve_document", "num_frames",
            "flight_conditions", "flight_state"]
+
+
+if __name__ == "__main__":
+    print(reference_table())

@@ -160,3 +160,10 @@ def test_cli_reports_a_bad_scene_and_writes_nothing(tmp_path):
     assert f"{scene}:3: key 'world.wind.strenght': unknown key" in proc.stderr
     assert proc.stderr.strip().count("\n") == 0
     assert not out.exists() and not (tmp_path / "clip.partial").exists()
+
+
+def test_scene_format_doc_has_the_schema_table():
+    from generator.spec import reference_table
+    doc = (REPO / "docs" / "scene-format.md").read_text()
+    between = doc.split("<!-- schema:begin -->\n", 1)[1].split("\n<!-- schema:end -->", 1)[0]
+    assert between == reference_table(), "regenerate the table with `python -m generator.spec`"

@@ -3,8 +3,8 @@
 Reads PARTIAL_DIR/scene.resolved.yaml, builds the scene and renders every frame of its
 range that is not yet done, writing per clip frame i (= timeline frame - first):
 frames/i.png, exr/i.exr, then gt/i.json last (a frame is done when its json exists).
-Progress goes to stdout as lines "@@wavebench frame DONE TOTAL [SECONDS]" (seconds: that
-frame's render, sensor and file writing, for the benchmark); everything else
+Progress goes to stdout as lines "@@wavebench frame DONE TOTAL [WALL_S CPU_S]" (that frame's
+render, sensor and file writing: wall-clock and CPU seconds of all threads); everything else
 Blender prints is left for the parent to log.
 """
 from __future__ import annotations
@@ -96,7 +96,7 @@ def render_clip(partial: Path) -> None:
     with tempfile.TemporaryDirectory(prefix="wavebench-render-", dir=shm if shm.is_dir() else None) as scratch:
         renderer = Renderer(spec, scene, Path(scratch))
         for frame in todo:
-            started = time.perf_counter()
+            started, cpu_started = time.perf_counter(), time.process_time()
             pose = camera_pose(spec, frame)
             blender_camera.set_pose(cam, *pose)
             world.set_time(frame_time(spec, frame))
@@ -115,7 +115,8 @@ def render_clip(partial: Path) -> None:
             record = frame_record(spec, frame, K, pose, persons)
             write_atomic(partial / "gt" / f"{name}.json", lambda p: p.write_text(json.dumps(record)))
             done += 1
-            print(f"{PROTOCOL} frame {done} {end - first} {time.perf_counter() - started:.4f}", flush=True)
+            print(f"{PROTOCOL} frame {done} {end - first} {time.perf_counter() - started:.4f} "
+                  f"{time.process_time() - cpu_started:.4f}", flush=True)
 
 
 def main(argv: list[str]) -> int:
