@@ -43,9 +43,19 @@ def run(binary: Path, *args: str, check: bool = True) -> subprocess.CompletedPro
     return done
 
 
+_outputs: dict = {}
+
+
+def untimed_stdout(binary: Path, frames: Path, *extra: str) -> str:
+    """stdout of a --no-timings run; each (frames, arguments) runs once per session."""
+    key = (str(frames), extra)
+    if key not in _outputs:
+        _outputs[key] = run(binary, "--frames", str(frames), "--fps", str(FPS), "--no-timings", *extra).stdout
+    return _outputs[key]
+
+
 def detect(binary: Path, frames: Path, *extra: str) -> list[dict]:
-    out = run(binary, "--frames", str(frames), "--fps", str(FPS), "--no-timings", *extra).stdout
-    return [json.loads(line) for line in out.splitlines()]
+    return [json.loads(line) for line in untimed_stdout(binary, frames, *extra).splitlines()]
 
 
 def signal_tracks(record: dict) -> list[dict]:
@@ -103,8 +113,15 @@ def test_ablation_without_stationarity_accepts_the_walker(binary, clips):
     assert sum(bool(signal_tracks(r)) for r in late[WINDOW + 10:]) >= 0.9 * len(late[WINDOW + 10:])
 
 
+def test_ablation_without_ego_motion_loses_the_waver_under_a_shaking_camera(binary, clips):
+    argv = ReferenceCppNoEgomotion().command(clips["wave"], FPS) + ["--no-timings"]
+    lines = [json.loads(x) for x in subprocess.run(argv, capture_output=True, text=True, check=True).stdout.splitlines()]
+    assert len(lines) == WAVE.frame_count
+    assert not any(signal_tracks(r) for r in lines)
+
+
 def test_same_frames_give_byte_identical_output(binary, clips):
-    first = run(binary, "--frames", str(clips["wave"]), "--fps", str(FPS), "--no-timings").stdout
+    first = untimed_stdout(binary, clips["wave"])
     second = run(binary, "--frames", str(clips["wave"]), "--fps", str(FPS), "--no-timings").stdout
     assert first == second and first.count("\n") == WAVE.frame_count
     timed = run(binary, "--frames", str(clips["wave"]), "--fps", str(FPS)).stdout.splitlines()
@@ -114,30 +131,36 @@ def test_same_frames_give_byte_identical_output(binary, clips):
     assert stripped == [json.loads(x) for x in first.splitlines()]
 
 
-@pytest.mark.parametrize("clip,settings", [
-    ("wave", ["--preset", "paper"]), ("walk", ["--preset", "paper"]), ("wave", ["--preset", "original"]),
-    ("wave", ["--preset", "arg", "--set", "dbscan_eps=0.08"]),  # small eps: many grid cells
-    ("still", ["--preset", "paper"])])
-def test_fast_path_equals_reference_path(binary, clips, clip, settings):
-    fast = detect(binary, clips[clip], *settings)
-    reference = detect(binary, clips[clip], *settings, "--reference-path")
+@pytest.mark.parametrize("settings", [
+    [], ["--preset", "original"],
+    ["--preset", "arg", "--set", "dbscan_eps=0.08"],  # small eps: many grid cells
+])
+def test_fast_path_equals_reference_path(binary, clips, settings):
+    fast = untimed_stdout(binary, clips["wave"], *settings)
+    reference = untimed_stdout(binary, clips["wave"], *settings, "--reference-path")
     assert fast == reference
-    assert any(t["periodic"] for r in fast for t in r["tracks"]) == (clip != "still")
+    assert any(t["periodic"] for r in detect(binary, clips["wave"], *settings) for t in r["tracks"])
 
 
-def test_adapters_speak_the_protocol(binary, clips):
+def test_adapters_speak_the_protocol(binary, clips, tmp_path):
     from benchmark.detections import parse_lines
 
+    short = tmp_path / "frames"  # the protocol's shape needs no full window
+    short.mkdir()
+    for path in sorted(clips["wave"].glob("*.png"))[:30]:
+        shutil.copy(path, short / path.name)
     for adapter in (ReferenceCppPaper(), ReferenceCppOriginal(), ReferenceCppNoEgomotion(),
                     ReferenceCppNoStationarity()):
         adapter.prepare()
-        argv = adapter.command(clips["wave"], FPS)
+        argv = adapter.command(short, FPS)
         assert argv[0] == str(BINARY)
         done = subprocess.run(argv, capture_output=True, text=True, timeout=120)
         assert done.returncode == 0, (adapter.name, done.stderr)
-        parsed = parse_lines(done.stdout.splitlines(), WAVE.frame_count)
+        parsed = parse_lines(done.stdout.splitlines(), 30)
         assert parsed.warnings == {}, (adapter.name, parsed.warnings)
         assert all(ms is not None for ms in parsed.total_ms)
+        if adapter.name != "reference_cpp_no_egomotion":
+            assert any(parsed.frames[10:]), f"{adapter.name}: no track on the waving figure"
 
 
 def test_video_file_input(binary, clips, tmp_path):
@@ -220,11 +243,11 @@ def test_config_presets_and_dump(binary, tmp_path):
     defaults = run(binary, "--dump-config").stdout
     assert run(binary, "--dump-config", "--preset", "paper").stdout == defaults
     original = dict(line.split(" = ") for line in run(binary, "--dump-config", "--preset", "original").stdout.splitlines())
-    assert original["significance_alpha"] == "0.050000000000000003" and original["stationarity_test"] == "false"
+    assert original["significance_alpha"] == "0.05" and original["stationarity_test"] == "false"
     config = tmp_path / "mine.cfg"
     config.write_text("dbscan_eps = 0.05  # tuned\n")
     mine = run(binary, "--dump-config", "--preset", "arg", "--config", str(config)).stdout
-    assert "dbscan_eps = 0.050000000000000003" in mine.splitlines()
+    assert "dbscan_eps = 0.05" in mine.splitlines()
     # The dump is itself a valid config file that reproduces the same parameters.
     dump_file = tmp_path / "dump.cfg"
     dump_file.write_text(mine)

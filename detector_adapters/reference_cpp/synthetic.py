@@ -29,6 +29,7 @@ class ClipSpec:
     walk_px_per_s: float = 25.0     # world px/s, only for "wave_translate"
     shake_px: float = 3.0           # camera shake amplitude, frame pixels
     drift_px_per_s: float = 6.0     # slow camera drift, frame pixels per second
+    figure_scale: float = 0.3       # figure height / frame height
     seed: int = 0
 
     @property
@@ -37,7 +38,7 @@ class ClipSpec:
 
     @property
     def figure_height(self) -> float:
-        return 0.3 * self.height
+        return self.figure_scale * self.height
 
 
 def _texture(spec: ClipSpec, rng: np.random.Generator) -> np.ndarray:

@@ -2,6 +2,7 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -61,12 +62,18 @@ const char* type_hint(const string&) { return "a non-empty word"; }
 string format_value(int v) { return std::to_string(v); }
 string format_value(bool v) { return v ? "true" : "false"; }
 string format_value(const string& v) { return v; }
+// The shortest %g form that reads back as the same double.
 string format_value(double v) {
-    std::ostringstream s;
-    s.imbue(std::locale::classic());
-    s.precision(17);
-    s << v;
-    return s.str();
+    char buf[40];
+    if (v == std::floor(v) && std::abs(v) < 1e15) {
+        std::snprintf(buf, sizeof buf, "%.0f", v);
+        return buf;
+    }
+    for (int precision = 1; precision <= 17; ++precision) {
+        std::snprintf(buf, sizeof buf, "%.*g", precision, v);
+        if (std::strtod(buf, nullptr) == v) break;
+    }
+    return buf;
 }
 
 string known_keys() {
