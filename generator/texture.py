@@ -13,8 +13,8 @@ from scipy import fft
 
 GROUND_TILE_M = 40.0                     # the ground texture repeats every ~40 m (or 2048 texels)
 GRASS_COLOURS = {                        # linear albedo: base, bare soil
-    "grass": ([0.075, 0.15, 0.028], [0.17, 0.12, 0.07]),
-    "meadow": ([0.085, 0.155, 0.035], [0.16, 0.12, 0.07]),
+    "grass": ([0.075, 0.15, 0.028], [0.13, 0.11, 0.07]),
+    "meadow": ([0.085, 0.155, 0.035], [0.13, 0.11, 0.07]),
     "dry_grass": ([0.19, 0.17, 0.07], [0.2, 0.14, 0.08]),
 }
 FEATURES_PER_M2 = 1.15                   # small strong features per square metre at detail = 1

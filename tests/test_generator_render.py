@@ -21,11 +21,11 @@ from generator.clip import prepare_partial
 REPO = Path(__file__).resolve().parent.parent
 TINY = """\
 seed: 3
-duration: 0.2
+duration: 0.14
 camera: {resolution: [160, 120]}
 world:
   extent_m: [60, 60]
-  ground: {texel_m: 0.04}
+  ground: {texel_m: 0.08}
   trees: {count: 3}
   bushes: {count: 2}
   rocks: {count: 5}
@@ -57,7 +57,7 @@ def test_clip_folder_follows_the_format(tiny):
     scene, clip = tiny
     ann = json.loads((clip / "annotations.json").read_text())
     marker = json.loads((clip / "COMPLETE").read_text())
-    assert marker["frames"] == ann["num_frames"] == 6 == len(pixels(clip))
+    assert marker["frames"] == ann["num_frames"] == 4 == len(pixels(clip))
     assert not (clip.parent / "a.partial").exists()
     assert ann["frames"][0]["H_to_prev"] is None and len(ann["frames"][1]["H_to_prev"]) == 3
     assert [t["sway_hz"] > 0 for t in ann["world"]["trees"]] == [True] * 3
@@ -85,25 +85,32 @@ def test_final_preset_is_deterministic_too(tiny, tmp_path):
 
 
 def test_interrupted_render_resumes_to_the_same_clip(tiny, tmp_path):
-    scene, reference = tiny
+    """Ctrl-C after two frames: nothing looks finished; the re-run keeps those frames and ends
+    with the frames an uninterrupted render gives (the tiny clip is this scene's first 4)."""
+    _, reference = tiny
+    scene = tmp_path / "longer.yaml"
+    scene.write_text(TINY.replace("duration: 0.14", "duration: 0.4"))
     out = tmp_path / "clip"
     cmd = [sys.executable, "-m", "benchmark.cli", "render", str(scene), "--out", str(out)]
     proc = subprocess.Popen(cmd, cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                             start_new_session=True)
-    done_marker = tmp_path / "clip.partial" / "gt" / "000001.json"
+    partial = tmp_path / "clip.partial"
     deadline = time.time() + 60
-    while not done_marker.exists() and proc.poll() is None and time.time() < deadline:
-        time.sleep(0.05)
+    while not (partial / "gt" / "000001.json").exists() and proc.poll() is None and time.time() < deadline:
+        time.sleep(0.02)
     os.killpg(proc.pid, signal.SIGINT)                 # Ctrl-C: the CLI and its worker
     proc.wait(timeout=30)
     assert proc.returncode != 0
     assert not out.exists()                            # nothing that looks finished
-    assert (tmp_path / "clip.partial" / "frames" / "000000.png").exists()
+    kept = partial / "frames" / "000000.png"
+    stamp = kept.stat().st_mtime_ns
     resumed = subprocess.run(cmd, cwd=REPO, capture_output=True, text=True)
     assert resumed.returncode == 0, resumed.stderr
-    assert (out / "COMPLETE").exists() and not (tmp_path / "clip.partial").exists()
-    assert all(np.array_equal(a, b) for a, b in zip(pixels(reference), pixels(out), strict=True))
-    assert (reference / "annotations.json").read_text() == (out / "annotations.json").read_text()
+    assert (out / "COMPLETE").exists() and not partial.exists()
+    assert (out / "frames" / "000000.png").stat().st_mtime_ns == stamp     # resumed, not restarted
+    frames = pixels(out)
+    assert len(frames) == 12
+    assert all(np.array_equal(a, b) for a, b in zip(pixels(reference), frames[:4], strict=True))
 
 
 def test_a_partial_folder_of_another_spec_is_restarted(tmp_path):

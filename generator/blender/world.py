@@ -16,7 +16,7 @@ from generator.world import ID_BUSHES, ID_GROUND, ID_PATHS, ID_ROCKS, ID_TREES
 from generator.blender import materials, meshes
 from generator.seeding import rng_for
 
-BARK, ROCK, DIRT = [0.09, 0.06, 0.04], [0.28, 0.27, 0.25], [0.22, 0.17, 0.11]
+BARK, ROCK, DIRT = [0.1, 0.075, 0.05], [0.28, 0.27, 0.25], [0.22, 0.17, 0.11]
 
 
 @dataclass
