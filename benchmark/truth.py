@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -42,7 +43,7 @@ class Person(NamedTuple):
     signalling: bool
     body: tuple | None  # visible box united with the upper-body box; None when unseen
     upper: tuple | None
-    hands: tuple  # ((x, y), ...)
+    hands: tuple  # ((x, y), ...), clamped to the image: no box can include what is out of view
 
 
 @dataclass
@@ -82,13 +83,14 @@ def _box(value):
     return None if value is None else tuple(map(float, value))
 
 
-def _person(raw: dict) -> Person:
+def _person(raw: dict, width: float, height: float) -> Person:
     upper = _box(raw.get("box_upper"))
     visible = _box(raw.get("box_visible"))
     return Person(
         id=raw.get("id"), action=raw.get("action", ""), signalling=is_signalling(raw),
         body=union(visible, upper) if visible is not None else None, upper=upper,
-        hands=tuple((float(h["xy"][0]), float(h["xy"][1])) for h in raw.get("hands") or []),
+        hands=tuple((min(max(float(h["xy"][0]), 0.0), width), min(max(float(h["xy"][1]), 0.0), height))
+                    for h in raw.get("hands") or []),
     )
 
 
@@ -129,6 +131,7 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
         if key not in ann:
             raise ClipError(f"{ann_path}: key '{key}' missing")
     num_frames = int(ann["num_frames"])
+    width, height = float(ann.get("width") or math.inf), float(ann.get("height") or math.inf)
     frames: list = [()] * num_frames
     rotations = np.full((num_frames, 3, 3), np.nan)
     translations = np.full((num_frames, 3), np.nan)
@@ -137,7 +140,7 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
         index = frame.get("index", position)
         if not 0 <= index < num_frames:
             raise ClipError(f"{ann_path}: key 'frames[{position}].index': {index} outside 0..{num_frames - 1}")
-        persons = tuple(_person(p) for p in frame.get("persons") or [])
+        persons = tuple(_person(p, width, height) for p in frame.get("persons") or [])
         actions.update(p.action for p in persons)
         frames[index] = persons
         camera = frame.get("camera") or {}

@@ -90,6 +90,14 @@ def test_a_hand_counts_within_a_margin_of_the_box(clips):
         assert score(truth, [line(0, box)] + [line(t) for t in range(1, FRAMES)])["outcome"] == outcome
 
 
+def test_a_hand_out_of_view_counts_at_the_image_border(tmp_path):
+    truth = load_clip(write_clip(tmp_path, "cut", [Figure(1, "wave_both", 80, 30, height=40)], num_frames=5, fps=FPS))
+    person = truth.frames[0][0]
+    assert person.upper[1] < -5 and all(y == 0.0 for _, y in person.hands)  # the arms leave the image at the top
+    arms = (person.upper[0], 0.0, person.upper[2], 4.0)
+    assert score(truth, [line(t, arms) for t in range(5)])["outcome"] == "correct"
+
+
 def test_correct_beats_false_in_the_clip_outcome_but_false_alarms_still_count(clips):
     truth = clips["wave"]
     lines = [line(t, OFF_BODY) if t < 5 else line(t, upper(truth, t)) for t in range(FRAMES)]

@@ -1,4 +1,4 @@
-"""Dense optical flow (OpenCV's DIS) with ego-motion cancelled, and per-blob periodicity.
+"""Dense optical flow (OpenCV's Farneback) with ego-motion cancelled, and per-blob periodicity.
 
 The flow from the previous to the current frame gives the camera motion too: a
 homography fitted by RANSAC to a grid of flow vectors. The motion map is the magnitude
@@ -16,12 +16,14 @@ from .adapter import BaselineAdapter, MotionSource
 GRID_STEP = 8  # pixels between the flow vectors that fit the homography
 MIN_RESIDUAL_PX = 0.6  # moving pixels: residual above this and above RESIDUAL_FACTOR x the median
 RESIDUAL_FACTOR = 4.0
+# Farneback over DIS: on low-texture grass DIS (ultrafast to medium presets) loses thin,
+# fast arms in noise; Farneback keeps them at about 2x the cost (measured on kth-like clips).
+FARNEBACK = dict(pyr_scale=0.5, levels=3, winsize=9, iterations=3, poly_n=5, poly_sigma=1.1, flags=0)
 KERNEL = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
 
 
 class FlowSource(MotionSource):
     def __init__(self, fps: float, params):
-        self.dis = cv2.DISOpticalFlow_create(cv2.DISOPTICAL_FLOW_PRESET_ULTRAFAST)
         self.previous = None
         self.grid = None
 
@@ -30,7 +32,7 @@ class FlowSource(MotionSource):
         h, w = gray.shape
         if previous is None:
             return np.eye(3), np.zeros((h, w), np.float32), np.zeros((h, w), np.uint8)
-        flow = self.dis.calc(previous, gray, None)  # previous(x) ~ current(x + flow(x))
+        flow = cv2.calcOpticalFlowFarneback(previous, gray, None, **FARNEBACK)  # previous(x) ~ current(x + flow(x))
         clock.lap("flow")
         if self.grid is None:
             ys, xs = np.mgrid[GRID_STEP // 2:h:GRID_STEP, GRID_STEP // 2:w:GRID_STEP]
@@ -55,8 +57,8 @@ class FlowSource(MotionSource):
 
 class FlowPeriodic(BaselineAdapter):
     name = "flow_periodic"
-    version = "1"
-    description = "DIS dense optical flow minus the fitted camera homography, blob tracking, Fisher periodicity test"
+    version = "2"
+    description = "Farneback dense optical flow minus the fitted camera homography, blob tracking, Fisher periodicity test"
 
     def motion_source(self, fps: float) -> MotionSource:
         return FlowSource(fps, self.params)
