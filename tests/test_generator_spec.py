@@ -167,3 +167,16 @@ def test_scene_format_doc_has_the_schema_table():
     doc = (REPO / "docs" / "scene-format.md").read_text()
     between = doc.split("<!-- schema:begin -->\n", 1)[1].split("\n<!-- schema:end -->", 1)[0]
     assert between == reference_table(), "regenerate the table with `python -m generator.spec`"
+
+
+def test_hover_and_waypoints():
+    hover = resolve_text("flight: {mode: hover, a: [1, 2], altitude_m: 15}\n", "s.yaml")["flight"]
+    for t in (0.0, 7.5, 100.0):
+        state = flight_state(hover, t)
+        assert state.position == (1.0, 2.0, 15.0) and state.hovering
+    route = resolve_text("flight: {mode: waypoints, speed_mps: 1, accel_mps2: 10, waypoints: "
+                         "[{xy: [0, 0]}, {xy: [4, 0], hover_s: 2}, {xy: [4, 3]}]}\n", "s.yaml")["flight"]
+    leg1 = 4 + 0.1                                            # D/v + v/a
+    assert flight_state(route, leg1 + 1.0).position[:2] == (4.0, 0.0) and flight_state(route, leg1 + 1.0).hovering
+    assert flight_state(route, leg1 + 2.0 + 1.55).position[:2] == pytest.approx((4.0, 1.5))
+    assert flight_state(route, 1000.0).position[:2] == (4.0, 3.0)
