@@ -19,7 +19,7 @@ from generator.humans.body import macros_of
 from generator.humans.mesh import build_body
 from generator.humans.motion import actor_state
 from generator.humans.pose import local_rotations, solve_pose
-from generator.humans.truth import (mask_box, person_truth, project_points, silhouette_pixels)
+from generator.humans.truth import instance_pixels, person_truth
 
 UPPER_BONES = ("spine_02", "spine_03", "neck_01", "head", "clavicle", "upperarm", "lowerarm", "hand",
                "thumb", "index", "middle", "ring", "pinky")
@@ -45,6 +45,7 @@ class Person:
         assign_materials(self.mesh_obj, body, actor["body"], name)
         _decimate(self.mesh_obj, DECIMATE_RATIO)
         self.upper_mask = _upper_vertex_mask(self.mesh_obj)
+        self.triangles = _triangles(self.mesh_obj.data)
         self.mesh_obj.parent = self.armature
         mod = self.mesh_obj.modifiers.new("skin", "ARMATURE")
         mod.object = self.armature
@@ -68,18 +69,14 @@ class Person:
         self.state = state
 
     def world_vertices(self, depsgraph) -> tuple[np.ndarray, np.ndarray]:
-        """Posed vertices (world frame) and the evaluated mesh's triangles."""
+        """Posed vertices (world frame) and the mesh's triangles (skinning keeps the topology)."""
         ev = self.mesh_obj.evaluated_get(depsgraph)
         mesh = ev.to_mesh()
         co = np.empty(len(mesh.vertices) * 3)
         mesh.vertices.foreach_get("co", co)
-        mesh.calc_loop_triangles()
-        tris = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int64)
-        mesh.loop_triangles.foreach_get("vertices", tris)
         m = np.array(ev.matrix_world)
         ev.to_mesh_clear()
-        co = co.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3]
-        return co, tris.reshape(-1, 3)
+        return co.reshape(-1, 3) @ m[:3, :3].T + m[:3, 3], self.triangles
 
     def hand_points(self) -> dict[str, np.ndarray]:
         """Palm centres (world): midway between the wrist and the middle finger's root."""
@@ -148,6 +145,13 @@ def _decimate(obj, ratio: float) -> None:
     view_layer.objects.active = prev
 
 
+def _triangles(mesh) -> np.ndarray:
+    mesh.calc_loop_triangles()
+    tris = np.empty(len(mesh.loop_triangles) * 3, dtype=np.int64)
+    mesh.loop_triangles.foreach_get("vertices", tris)
+    return tris.reshape(-1, 3)
+
+
 def _upper_vertex_mask(obj) -> np.ndarray:
     """Vertices whose strongest bone is a head, torso or arm bone (for box_upper)."""
     names = {g.index: g.name for g in obj.vertex_groups}
@@ -179,6 +183,8 @@ class People:
     def frame_ground_truth(self, frame: int, camera: dict, instance_ids: np.ndarray) -> list[dict]:
         depsgraph = bpy.context.evaluated_depsgraph_get()
         scene = bpy.context.scene
+        shown = instance_pixels(np.asarray(instance_ids))
+        size = (instance_ids.shape[1], instance_ids.shape[0])
         out = []
         for p in self.people:
             verts, tris = p.world_vertices(depsgraph)
@@ -188,7 +194,8 @@ class People:
             out.append(person_truth(
                 person_id=p.actor["id"], instance_id=p.actor["instance_id"], state=p.state,
                 vertices=verts, triangles=tris, upper_mask=p.upper_mask, hands=hands,
-                hand_unoccluded=hand_visible, camera=camera, instance_ids=instance_ids))
+                hand_unoccluded=hand_visible, camera=camera,
+                visible=shown.get(p.actor["instance_id"]), image_size=size))
         return out
 
     def persons_meta(self) -> list[dict]:

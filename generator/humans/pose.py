@@ -120,6 +120,19 @@ def global_rotations(bones: dict, p: PoseParams) -> dict[str, np.ndarray]:
 
 
 def _topological(bones: dict) -> list[str]:
+    key = id(bones)
+    cached = _ORDER_CACHE.get(key)
+    if cached is not None and cached[0] is bones:
+        return cached[1]
+    order = _parents_first(bones)
+    _ORDER_CACHE[key] = (bones, order)
+    return order
+
+
+_ORDER_CACHE: dict[int, tuple] = {}
+
+
+def _parents_first(bones: dict) -> list[str]:
     order, seen = [], set()
 
     def visit(n):

@@ -30,6 +30,22 @@ def point_box(uv: np.ndarray) -> list[float] | None:
     return [round(float(v), 3) for v in (*uv.min(axis=0), *uv.max(axis=0))]
 
 
+def instance_pixels(instance_ids: np.ndarray, lo: int = 1, hi: int = 999) -> dict[int, tuple[list, int]]:
+    """{instance id: (box of its pixels, pixel count)} for ids in [lo, hi] (people), one pass."""
+    flat = instance_ids.ravel()
+    where = np.flatnonzero((flat >= lo) & (flat <= hi))
+    if len(where) == 0:
+        return {}
+    ids = flat[where].astype(np.int64)
+    ys, xs = np.divmod(where, instance_ids.shape[1])
+    out = {}
+    for pid in np.unique(ids):
+        sel = ids == pid
+        x, y = xs[sel], ys[sel]
+        out[int(pid)] = ([float(x.min()), float(y.min()), float(x.max() + 1), float(y.max() + 1)], int(sel.sum()))
+    return out
+
+
 def mask_box(mask: np.ndarray) -> list[float] | None:
     """Box of the True pixels of an HxW mask, in pixel-edge coordinates; None if empty."""
     ys, xs = np.nonzero(mask)
@@ -82,13 +98,13 @@ def _centres_inside(tri: np.ndarray, first: np.ndarray, last: np.ndarray, k: int
 
 def person_truth(*, person_id: int, instance_id: int, state, vertices: np.ndarray,
                  triangles: np.ndarray, upper_mask: np.ndarray, hands: dict, hand_unoccluded: dict,
-                 camera: dict, instance_ids: np.ndarray) -> dict:
-    """One entry of a frame's `persons` list."""
-    height, width = instance_ids.shape[:2]
+                 camera: dict, visible: tuple | None, image_size: tuple) -> dict:
+    """One entry of a frame's `persons` list. `visible` is (box, pixel count) of the person in
+    the instance pass (instance_pixels), None when no pixel shows; image_size is (W, H)."""
+    width, height = image_size
     uv, z = project_points(camera, vertices)
     front = z > MIN_DEPTH_M
-    mask = instance_ids == instance_id
-    visible_px = int(mask.sum())
+    visible_box, visible_px = visible if visible is not None else (None, 0)
     full_px = silhouette_pixels(uv, z, triangles) if visible_px else 0
     hand_list = []
     for side in ("left", "right"):
@@ -101,7 +117,7 @@ def person_truth(*, person_id: int, instance_id: int, state, vertices: np.ndarra
     return {
         "id": person_id,
         "action": state.action,
-        "box_visible": mask_box(mask),
+        "box_visible": visible_box,
         "box_amodal": point_box(uv[front]),
         "box_upper": point_box(uv[front & upper_mask]),
         "hands": hand_list,
