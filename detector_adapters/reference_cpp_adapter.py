@@ -25,14 +25,14 @@ class BuildError(RuntimeError):
 def build(force: bool = False) -> Path:
     """Configure and build the C++ detector in build/reference_cpp; returns the binary path.
 
-    Without `force`, does nothing when the binary exists.
+    Without `force`, does nothing when the binary exists; with it, an incremental build
+    (configuring first only when the build folder has not been configured).
     """
     if BINARY.exists() and not force:
         return BINARY
-    steps = (
-        ["cmake", "-S", str(SOURCE_DIR), "-B", str(BUILD_DIR), "-DCMAKE_BUILD_TYPE=Release"],
-        ["cmake", "--build", str(BUILD_DIR), "-j", "2"],
-    )
+    configure = ["cmake", "-S", str(SOURCE_DIR), "-B", str(BUILD_DIR), "-DCMAKE_BUILD_TYPE=Release"]
+    compile_ = ["cmake", "--build", str(BUILD_DIR), "-j", "2"]
+    steps = (compile_,) if (BUILD_DIR / "CMakeCache.txt").exists() else (configure, compile_)
     for argv in steps:
         try:
             done = subprocess.run(argv, capture_output=True, text=True)

@@ -26,7 +26,7 @@ WINDOW = int(4 * FPS)  # N = 4 x fps: decisions start at frame N
 
 @pytest.fixture(scope="session")
 def binary() -> Path:
-    return build()
+    return build(force=True)  # incremental: never test a binary older than its sources
 
 
 @pytest.fixture(scope="session")

@@ -2,8 +2,8 @@
 
     .venv/bin/python -m detector_adapters.reference_cpp.bench [--seconds S] [--reference-path]
 
-Makes three clips (160x120 @ 25 fps, 640x480 @ 30, 960x540 @ 30: a waving figure of 50 %,
-30 % and 15 % of the frame height under a drifting, shaking camera, seed 0), runs
+Makes four clips (160x120 @ 25 fps, 640x360, 640x480 and 960x540 @ 30: a waving figure of
+50 %, 30 %, 30 % and 15 % of the frame height under a drifting, shaking camera, seed 0), runs
 `wavebench-refdet --threads 1` with the matching Table I preset (kth, uav, arg) and prints
 mean and p95 milliseconds per frame for every stage, twice: by the wall clock (what the
 paper reports; inflated when other jobs share the cores) and by the thread's CPU time
@@ -26,6 +26,7 @@ from detector_adapters.reference_cpp_adapter import build
 STAGES = ("preprocess", "features", "homography", "motion_image", "salient", "tracking", "periodicity", "total")
 SETUPS = (  # (width, height, fps, figure scale, preset): the sources of the paper's Table I
     (160, 120, 25.0, 0.5, "kth"),
+    (640, 360, 30.0, 0.3, "uav"),  # the size the original library was timed at here (~21 ms)
     (640, 480, 30.0, 0.3, "uav"),
     (960, 540, 30.0, 0.15, "arg"),
 )

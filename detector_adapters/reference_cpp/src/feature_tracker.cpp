@@ -18,13 +18,18 @@ void FeatureTracker::reset() {
 std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) const {
     std::vector<cv::KeyPoint> keypoints;
     cv::FAST(grey, keypoints, params_.fast_threshold, true);
-    // Strongest first; ties broken by position so the order never depends on the sort.
-    std::sort(keypoints.begin(), keypoints.end(), [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+    // Strongest first; ties broken by position, a total order, so selecting the best
+    // max_features and sorting only those gives the same list as sorting everything.
+    const auto stronger = [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
         if (a.response != b.response) return a.response > b.response;
         if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
         return a.pt.x < b.pt.x;
-    });
-    if (static_cast<int>(keypoints.size()) > params_.max_features) keypoints.resize(params_.max_features);
+    };
+    if (static_cast<int>(keypoints.size()) > params_.max_features) {
+        std::nth_element(keypoints.begin(), keypoints.begin() + params_.max_features, keypoints.end(), stronger);
+        keypoints.resize(params_.max_features);
+    }
+    std::sort(keypoints.begin(), keypoints.end(), stronger);
     std::vector<cv::Point2f> corners;
     corners.reserve(keypoints.size());
     for (const auto& k : keypoints) corners.push_back(k.pt);

@@ -11,28 +11,18 @@ MotionImage::MotionImage(const Params& params, bool use_integral)
 
 void MotionImage::update(const cv::Mat& grey_t, const cv::Mat& grey_prev, const cv::Matx33d& t_to_prev) {
     cv::Mat diff;
-    cv::Mat valid;
     if (params_.ego_motion) {
-        cv::Mat warped;
+        // Start from I^{t-1} and leave it where frame t has no data (BORDER_TRANSPARENT),
+        // so the difference is 0 outside the warped frame's footprint.
+        cv::Mat warped = grey_prev.clone();
         cv::warpPerspective(grey_t, warped, t_to_prev, grey_prev.size(), cv::INTER_LINEAR,
-                            cv::BORDER_CONSTANT, 0);
+                            cv::BORDER_TRANSPARENT);
         cv::absdiff(warped, grey_prev, diff);
-        // Where frame t lands in frame t-1, shrunk by a pixel against interpolation edges.
-        const double w = grey_t.cols - 2.0, h = grey_t.rows - 2.0;
-        const cv::Point2d corners[4] = {{1, 1}, {w, 1}, {w, h}, {1, h}};
-        std::vector<cv::Point> quad;
-        for (const auto& c : corners) {
-            const cv::Point2d m = apply_homography(t_to_prev, c);
-            quad.emplace_back(cvRound(m.x), cvRound(m.y));
-        }
-        valid = cv::Mat::zeros(diff.size(), CV_8U);
-        cv::fillConvexPoly(valid, quad, cv::Scalar(255));
-        diff.setTo(0, ~valid);
     } else {
         cv::absdiff(grey_t, grey_prev, diff);
     }
     cv::Scalar mean, stddev;
-    cv::meanStdDev(diff, mean, stddev, valid);
+    cv::meanStdDev(diff, mean, stddev);
     const double threshold = mean[0] + params_.motion_threshold_sigmas * stddev[0];
     cv::threshold(diff, diff, threshold, 0, cv::THRESH_TOZERO);
 
