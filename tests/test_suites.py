@@ -146,7 +146,7 @@ def test_render_suite_lists_the_shipped_ci_smoke_suite(capsys):
     lines = capsys.readouterr().out.strip().split("\n")
     assert len(lines) == 5 and lines[-1].startswith("suite ci-smoke: 4 clips, hash ")
     assert [line.split("\t")[0] for line in lines[:4]] == [
-        "wave-hover-10m", "walk-hover-10m", "wave-walker-legs-12m", "trees-wind-10m"]
+        "wave-hover-9m", "walk-hover-9m", "wave-walker-legs-10m", "trees-wind-9m"]
 
 
 def test_render_suite_reports_a_bad_suite_with_file_line_and_key(tmp_path, capsys):
