@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import hashlib
 import sys
+import threading
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,7 +16,7 @@ from pathlib import Path
 from detector_adapters.base import Adapter
 
 from .results import RESULT_SCHEMA, atomic_write_json, clip_result_path, write_detections
-from .runner import NOT_STARTED, RunRecord, run_clip
+from .runner import NOT_STARTED, LiveProcesses, RunRecord, run_clip
 from .scoring import error_score, score_clip
 from .truth import ClipTruth, check_complete, load_clip
 
@@ -82,14 +83,17 @@ def run_adapters(clip_dirs: list[Path], adapters: list[Adapter], out_dir: Path, 
     """Run every adapter on every clip; returns (and writes) the per-clip results."""
     truths = [load_clip(path) for path in clip_dirs]
     results = []
+    live, interrupted = LiveProcesses(), threading.Event()
     for adapter in adapters:
         failure = _prepare(adapter)
 
-        def one(truth: ClipTruth, adapter=adapter, failure=failure) -> dict:
+        def one(truth: ClipTruth, adapter=adapter, failure=failure) -> dict | None:
             if failure:
                 record = RunRecord(PREPARE_FAILED, failure, None, 0.0, 0, "")
             else:
-                record = run_clip(adapter, truth.path / "frames", truth.fps, truth.num_frames, timeout_s)
+                record = run_clip(adapter, truth.path / "frames", truth.fps, truth.num_frames, timeout_s, live)
+            if interrupted.is_set():  # killed by the interrupt, not by its own fault: write nothing
+                return None
             if record.status != NOT_STARTED and record.raw_output:
                 write_detections(out_dir, adapter.name, truth.clip_id, record.raw_output)
             result = clip_result(suite, truth, adapter, record)
@@ -99,8 +103,15 @@ def run_adapters(clip_dirs: list[Path], adapters: list[Adapter], out_dir: Path, 
             _log(f"  {label:<30} {truth.clip_id:<28} {result['score']['outcome']:<16} {status}")
             return result
 
-        with ThreadPoolExecutor(max_workers=max(1, jobs)) as pool:
+        pool = ThreadPoolExecutor(max_workers=max(1, jobs))
+        try:
             results += list(pool.map(one, truths))
+        except BaseException:
+            interrupted.set()
+            live.kill_all()
+            raise
+        finally:
+            pool.shutdown(wait=True)
     return results
 
 

@@ -20,7 +20,7 @@ from .truth import CONDITION_KEYS  # noqa: E402
 STYLE = """
 body { font-family: sans-serif; margin: 2em; color: #222; }
 table { border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }
-th, td { border: 1px solid #bbb; padding: 0.3em 0.6em; text-align: right; }
+th, td { border: 1px solid #bbb; padding: 0.3em 0.6em; text-align: right; white-space: nowrap; }
 th:first-child, td:first-child { text-align: left; }
 tr.upper-bound { background: #eef; font-style: italic; }
 .badge { background: #447; color: white; border-radius: 3px; padding: 0 0.3em; font-size: 0.8em; }

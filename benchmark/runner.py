@@ -11,6 +11,7 @@ import os
 import signal
 import subprocess
 import tempfile
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -60,8 +61,30 @@ def _kill_group(process: subprocess.Popen) -> None:
     process.wait()
 
 
+class LiveProcesses:
+    """The adapter processes running now, so that an interrupted run can kill them all."""
+
+    def __init__(self):
+        self._lock = threading.Lock()
+        self._processes: set = set()
+
+    def add(self, process: subprocess.Popen) -> None:
+        with self._lock:
+            self._processes.add(process)
+
+    def discard(self, process: subprocess.Popen) -> None:
+        with self._lock:
+            self._processes.discard(process)
+
+    def kill_all(self) -> None:
+        with self._lock:
+            processes = list(self._processes)
+        for process in processes:
+            _kill_group(process)
+
+
 def run_clip(adapter: Adapter, frames_dir: Path, fps: float, num_frames: int,
-             timeout_s: float | None = None) -> RunRecord:
+             timeout_s: float | None = None, live: LiveProcesses | None = None) -> RunRecord:
     """Run `adapter` on one clip's frames; never raises for the adapter's own failures."""
     limit = timeout_s or adapter.timeout_s or default_timeout(num_frames)
     argv = adapter.command(Path(frames_dir), fps)
@@ -73,12 +96,20 @@ def run_clip(adapter: Adapter, frames_dir: Path, fps: float, num_frames: int,
                                        start_new_session=True, env=env)
         except OSError as exc:
             return RunRecord(NOT_STARTED, f"cannot start {argv[0]!r}: {exc.strerror or exc}", None, 0.0, 0, "")
+        if live is not None:
+            live.add(process)
         try:
             returncode = process.wait(timeout=limit)
             timed_out = False
         except subprocess.TimeoutExpired:
             _kill_group(process)
             returncode, timed_out = process.returncode, True
+        except BaseException:  # Ctrl-C: the adapter has its own session and would not see it
+            _kill_group(process)
+            raise
+        finally:
+            if live is not None:
+                live.discard(process)
         wall = time.perf_counter() - started
         out.seek(0)
         err.seek(0)

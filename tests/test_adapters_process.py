@@ -208,3 +208,26 @@ def test_demo_runs_every_shipped_adapter_and_leaves_out_one_that_cannot_load(cap
     names = [adapter.name for adapter in shipped_adapters(registry)]
     assert {"oracle", "null", "mog2_periodic", "flow_periodic"} <= set(names) and "broken" not in names
     assert "left out: adapter 'broken'" in capsys.readouterr().err
+
+
+def test_interrupting_a_run_kills_the_adapter_and_leaves_no_leaderboard(tmp_path, clip_folder):
+    import signal
+    import subprocess
+    hangs = script_adapter(tmp_path, "hangs", HANGS, timeout_s=60)
+    out = tmp_path / "results" / "mini"
+    out.mkdir(parents=True)
+    (out / "leaderboard.json").write_text("{}")  # from an earlier run
+    run = subprocess.Popen([sys.executable, "-m", "benchmark.cli", "run", "--clips", str(clip_folder),
+                            "--results", str(tmp_path / "results"), "--adapters", str(hangs)],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    pid_file = tmp_path / "hangs.pids"
+    deadline = time.monotonic() + 20
+    while not pid_file.exists() and time.monotonic() < deadline:
+        time.sleep(0.05)
+    time.sleep(0.2)
+    run.send_signal(signal.SIGINT)
+    assert run.wait(timeout=20) == 130
+    assert "interrupted" in run.stderr.read().decode()
+    for pid in pid_file.read_text().split():
+        assert not alive(int(pid))
+    assert not (out / "leaderboard.json").exists()

@@ -70,6 +70,8 @@ def adapters_from(args):
 
 def score_and_publish(args, clips, suite, adapters) -> tuple[dict, Path, list[dict]]:
     out_dir = args.results / suite.name
+    for stale in ("leaderboard.json", "leaderboard.md"):  # an interrupted run leaves no leaderboard
+        (out_dir / stale).unlink(missing_ok=True)
     results = run_adapters(clips, adapters, out_dir, suite, timeout_s=args.timeout, jobs=args.jobs)
     board, page = publish(out_dir, suite.name, suite.hash, [load_clip(c) for c in clips], args.previews)
     return board, page, results
