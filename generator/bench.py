@@ -129,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
             per_360 = np.mean(r["corners"]) * 360 / 480
             print(f"  {preset:5s}: {r['s_per_frame']:.3f} s/frame wall, {r['cpu_per_frame']:.3f} CPU-s/frame "
                   f"(first frame {r['first_frame_s']:.2f} s, "
-                  f"set-up {r['setup_s']:.1f} s), peak memory {peak_mb:.0f} MB (worker process), "
+                  f"set-up {r['setup_s']:.1f} s), peak memory {peak_mb:.0f} MB (largest render worker so far), "
                   f"FAST(30) {np.mean(r['corners']):.0f}/frame = {per_360:.0f} per 640x360; frame: {still}")
     return 0
 

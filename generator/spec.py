@@ -17,10 +17,9 @@ from typing import Any
 
 from generator import __version__, presets, shake, world
 from generator.camera import camera_pose, intrinsics, image_corner_rays
-from generator.flight import flight_state
 from generator.schema import BOOLEAN, INTEGER, NUMBER, TEXT, VECTOR, Field, ListOf, check, reference_rows
 from generator.seeding import rng_for
-from generator.spec_errors import SpecDocument, SpecError, load_yaml, parse_yaml_text
+from generator.spec_errors import SpecDocument, load_yaml, parse_yaml_text
 
 FORMAT = "wavebench-scene/1"
 
@@ -168,12 +167,30 @@ def merge(base: Any, extra: Any) -> Any:
     return copy.deepcopy(extra)
 
 
+def apply_overrides(doc: SpecDocument, overrides: dict | None) -> None:
+    """Merge `overrides` into the document; their keys have no line in the file (errors about
+    them name the file and the key only)."""
+    if not overrides:
+        return
+    if not isinstance(doc.data, dict):
+        raise doc.error((), "a scene must be a section of keys (world, light, camera, ...)")
+    doc.data = merge(doc.data, overrides)
+
+    def mark(value: Any, path: tuple) -> None:
+        doc.lines[path] = None
+        if isinstance(value, dict):
+            for key, sub in value.items():
+                mark(sub, path + (key,))
+
+    for key, value in overrides.items():
+        mark(value, (key,))
+
+
 def load_scene(scene_path: str | Path, overrides: dict | None = None) -> SpecDocument:
     doc = load_yaml(scene_path)
     if not isinstance(doc.data, dict):
         raise doc.error((), "a scene must be a section of keys (world, light, camera, ...)")
-    if overrides:
-        doc.data = merge(doc.data, overrides)
+    apply_overrides(doc, overrides)
     return doc
 
 
@@ -184,8 +201,7 @@ def resolve_scene(scene_path: str | Path, overrides: dict | None = None) -> dict
 
 def resolve_text(text: str, file: str = "<text>", overrides: dict | None = None) -> dict:
     doc = parse_yaml_text(text, file)
-    if overrides:
-        doc.data = merge(doc.data, overrides)
+    apply_overrides(doc, overrides)
     return resolve_document(doc)
 
 
@@ -320,10 +336,6 @@ def flight_conditions(spec: dict) -> dict:
             "shake": spec["shake"]["level"], "distractors": ",".join(distractors) or "none",
             "sun_elevation_deg": spec["light"]["sun_elevation_deg"],
             "wind_strength": world_["wind"]["strength"], "render_preset": spec["render"]["preset"]}
-
-
-__all__ = ["SCHEMA", "SpecError", "resolve_scene", "resolve_text", "resolve_document", "num_frames",
-           "flight_conditions", "flight_state"]
 
 
 if __name__ == "__main__":

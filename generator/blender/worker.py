@@ -14,6 +14,7 @@ import os
 import sys
 import tempfile
 import time
+from dataclasses import dataclass
 from pathlib import Path
 
 import bpy
@@ -26,7 +27,7 @@ from generator import sensor
 from generator.blender import camera as blender_camera
 from generator.blender.light import add_sun_and_sky
 from generator.blender.render import Renderer
-from generator.blender.world import build_world
+from generator.blender.world import BuiltWorld, build_world
 from generator.camera import camera_pose, camera_record, frame_time, intrinsics
 from generator.clip import EXR_CHANNELS, frame_name
 from generator.flight import flight_state
@@ -70,6 +71,55 @@ def frame_record(spec: dict, frame: int, K: np.ndarray, pose: tuple, persons: li
             "persons": persons}
 
 
+@dataclass
+class Stage:
+    """The built Blender scene of one clip."""
+    spec: dict
+    scene: bpy.types.Scene
+    world: BuiltWorld
+    camera: bpy.types.Object
+    K: np.ndarray
+    people: object          # the people plug-in's handle, or None
+
+
+def build_stage(spec: dict, partial: Path) -> Stage:
+    bpy.ops.wm.read_factory_settings(use_empty=True)
+    scene = bpy.context.scene
+    width, height = spec["camera"]["resolution"]
+    K = intrinsics(width, height, spec["camera"]["hfov_deg"])
+    world = build_world(spec, scene.collection)
+    add_sun_and_sky(scene, spec["light"])
+    cam = blender_camera.add_camera(scene, K, width, height)
+    people = load_people(spec)
+    if people is not None:
+        write_atomic(partial / "gt" / "persons_meta.json",
+                     lambda p: p.write_text(json.dumps(people.persons_meta())))
+    return Stage(spec, scene, world, cam, K, people)
+
+
+def render_frame(stage: Stage, renderer: Renderer, partial: Path, frame: int) -> None:
+    """Render timeline frame `frame` and write its PNG, EXR and (last) its ground truth."""
+    spec = stage.spec
+    width, height = spec["camera"]["resolution"]
+    pose = camera_pose(spec, frame)
+    blender_camera.set_pose(stage.camera, *pose)
+    stage.world.set_time(frame_time(spec, frame))
+    if stage.people is not None:
+        stage.people.pose_frame(frame)
+    out = renderer.render(frame)
+    rgb = sensor.expose(out.colour, spec["sensor"], spec["camera"]["exposure_ev"],
+                        sensor.auto_exposure(spec["light"]), spec["seed"], frame)
+    name = frame_name(frame - spec["frames"][0])
+    write_atomic(partial / "frames" / f"{name}.png", lambda p: write_png(p, rgb))
+    write_atomic(partial / "exr" / f"{name}.exr", lambda p: write_exr(p, out.depth, out.instance_id))
+    persons = []
+    if stage.people is not None:
+        cam_dict = {**camera_record(stage.K, *pose), "width": width, "height": height}
+        persons = stage.people.frame_ground_truth(frame, cam_dict, out.instance_id)
+    record = frame_record(spec, frame, stage.K, pose, persons)
+    write_atomic(partial / "gt" / f"{name}.json", lambda p: p.write_text(json.dumps(record)))
+
+
 def render_clip(partial: Path) -> None:
     spec = yaml.safe_load((partial / "scene.resolved.yaml").read_text())
     first, end = spec["frames"]
@@ -80,40 +130,13 @@ def render_clip(partial: Path) -> None:
     print(f"{PROTOCOL} frame {done} {end - first}", flush=True)
     if not todo:
         return
-    bpy.ops.wm.read_factory_settings(use_empty=True)
-    scene = bpy.context.scene
-    width, height = spec["camera"]["resolution"]
-    K = intrinsics(width, height, spec["camera"]["hfov_deg"])
-    world = build_world(spec, scene.collection)
-    add_sun_and_sky(scene, spec["light"])
-    cam = blender_camera.add_camera(scene, K, width, height)
-    people = load_people(spec)
-    exposure_gain = sensor.auto_exposure(spec["light"])
-    if people is not None:
-        write_atomic(partial / "gt" / "persons_meta.json",
-                     lambda p: p.write_text(json.dumps(people.persons_meta())))
+    stage = build_stage(spec, partial)
     shm = Path("/dev/shm")
     with tempfile.TemporaryDirectory(prefix="wavebench-render-", dir=shm if shm.is_dir() else None) as scratch:
-        renderer = Renderer(spec, scene, Path(scratch))
+        renderer = Renderer(spec, stage.scene, Path(scratch))
         for frame in todo:
             started, cpu_started = time.perf_counter(), time.process_time()
-            pose = camera_pose(spec, frame)
-            blender_camera.set_pose(cam, *pose)
-            world.set_time(frame_time(spec, frame))
-            if people is not None:
-                people.pose_frame(frame)
-            out = renderer.render(frame)
-            rgb = sensor.expose(out.colour, spec["sensor"], spec["camera"]["exposure_ev"], exposure_gain,
-                                spec["seed"], frame)
-            name = frame_name(frame - first)
-            write_atomic(partial / "frames" / f"{name}.png", lambda p: write_png(p, rgb))
-            write_atomic(partial / "exr" / f"{name}.exr", lambda p: write_exr(p, out.depth, out.instance_id))
-            persons = []
-            if people is not None:
-                cam_dict = {**camera_record(K, *pose), "width": width, "height": height}
-                persons = people.frame_ground_truth(frame, cam_dict, out.instance_id)
-            record = frame_record(spec, frame, K, pose, persons)
-            write_atomic(partial / "gt" / f"{name}.json", lambda p: p.write_text(json.dumps(record)))
+            render_frame(stage, renderer, partial, frame)
             done += 1
             print(f"{PROTOCOL} frame {done} {end - first} {time.perf_counter() - started:.4f} "
                   f"{time.process_time() - cpu_started:.4f}", flush=True)

@@ -45,22 +45,17 @@ def _attach(obj: bpy.types.Object, pass_index: int, parent: bpy.types.Object) ->
     obj.parent = parent
 
 
-def build_world(spec: dict, collection) -> BuiltWorld:
+def _ground_and_clutter(spec: dict, collection, material) -> None:
+    """The textured ground, dirt paths and rocks (static)."""
     seed, w = spec["seed"], spec["world"]
-    sky = tuple(c * spec["light"]["sky_strength"] for c in spec["light"]["sky_colour"])
-
-    def material(name: str, albedo: np.ndarray) -> bpy.types.Material:
-        return materials.textured_material(name, materials.image_from_array(name, albedo), sky)
-
     ground_cfg = w["ground"]
     size = texture.ground_size(ground_cfg["texel_m"])
     albedo = texture.grass(rng_for(seed, "ground"), ground_cfg["kind"], ground_cfg["texel_m"],
                            ground_cfg["detail"], ground_cfg["contrast"], size)
-    grass = material("grass", albedo)
-    ground = meshes.mesh_object("ground", meshes.ground(w["extent_m"], ground_cfg["texel_m"], size), grass, collection)
+    ground = meshes.mesh_object("ground", meshes.ground(w["extent_m"], ground_cfg["texel_m"], size),
+                                material("grass", albedo), collection)
     ground.pass_index = ID_GROUND
-    built = BuiltWorld(spec)
-    textures = rng_for(seed, "textures")
+    textures = rng_for(seed, "clutter-textures")
     dirt = material("dirt", texture.flat_noise(textures, DIRT, 0.35, 2.0, 256))
     for i, path in enumerate(w["paths"]["items"]):
         strip = meshes.mesh_object(f"path-{i}", meshes.path_strip(path["start"], path["end"], path["width_m"], 2.5),
@@ -73,6 +68,12 @@ def build_world(spec: dict, collection) -> BuiltWorld:
         obj.location = (*item["position"], 0.0)
         obj.rotation_euler = (0.0, 0.0, math.radians(item["yaw_deg"]))
         obj.pass_index = ID_ROCKS + i
+
+
+def _vegetation(spec: dict, collection, material, built: BuiltWorld) -> None:
+    """Trees (trunk and crown) and bushes, each under an empty at its base that sways."""
+    w = spec["world"]
+    textures = rng_for(spec["seed"], "vegetation-textures")
     leaves = material("leaves", texture.leaves(textures))
     bark = material("bark", texture.flat_noise(textures, BARK, 0.4, 3.0, 128))
     wind_direction = math.radians(w["wind"]["direction_deg"])
@@ -90,5 +91,17 @@ def build_world(spec: dict, collection) -> BuiltWorld:
                                                                             0.04 * item["height_m"]), bark, collection)
                 _attach(stem, first_id + i, root)
             built.swaying.append(Swaying(root, item, axis))
+
+
+def build_world(spec: dict, collection) -> BuiltWorld:
+    """Every static and swaying part of the field, posed for time 0."""
+    sky = tuple(c * spec["light"]["sky_strength"] for c in spec["light"]["sky_colour"])
+
+    def material(name: str, albedo: np.ndarray) -> bpy.types.Material:
+        return materials.textured_material(name, materials.image_from_array(name, albedo), sky)
+
+    _ground_and_clutter(spec, collection, material)
+    built = BuiltWorld(spec)
+    _vegetation(spec, collection, material, built)
     built.set_time(0.0)
     return built
