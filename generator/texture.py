@@ -17,7 +17,7 @@ GRASS_COLOURS = {                        # linear albedo: base, bare soil
     "meadow": ([0.085, 0.155, 0.035], [0.13, 0.11, 0.07]),
     "dry_grass": ([0.19, 0.17, 0.07], [0.2, 0.14, 0.08]),
 }
-FEATURES_PER_M2 = 1.15                   # small strong features per square metre at detail = 1
+FEATURES_PER_M2 = 1.0                    # small strong features per square metre at detail = 1
 
 
 def periodic_noise(rng: np.random.Generator, size: int, scale_px: float, slope: float = 0.0) -> np.ndarray:

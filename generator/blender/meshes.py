@@ -92,7 +92,7 @@ def crown(height: float, radius: float, rng: np.random.Generator, bush: bool) ->
         offset = rng.normal(0, radius * 0.35, 3)
         r = radius * rng.uniform(0.55, 0.8)
         z = max(centre_z + offset[2], r * 0.5)
-        _displaced_sphere(bm, rng, (offset[0], offset[1], z), r, 2, 0.18)
+        _displaced_sphere(bm, rng, (offset[0], offset[1], z), r, 3, 0.12)
     set_uvs(bm, _sphere_uv)
     return bm
 
