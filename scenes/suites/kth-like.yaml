@@ -1,6 +1,6 @@
 # KTH analogue at the paper's size: 25 actors x 4 scenarios x wave, walk, run = 300 clips of 20 s (Tables II, III: 100 clips per action).
 # KTH (paper Sec. IV-A): static camera, homogeneous background, 160x120 at 25 fps, four
-# scenarios: plain (s1), scale change (s2: here the camera moves towards and away from
+# scenarios: plain (s1), scale change (s2: here the camera moves between 13 and 9 m from
 # the person), other clothes (s3), light change (s4). An "actor" is a seed: it draws the
 # person's body and outfit.
 name: kth-like
@@ -13,7 +13,7 @@ definitions:
     upper: {colour: [0.75, 0.12, 0.1], pattern: stripes, colour2: [0.95, 0.95, 0.9], length: long}
     lower: {colour: [0.12, 0.12, 0.3], length: long}
     headwear: {kind: cap, colour: [0.9, 0.9, 0.2]}
-  scale: &scale {flight: {mode: legs, a: [0.0, -11.0], b: [0.0, -7.0], speed_mps: 0.7, accel_mps2: 0.5, hover_s: 0.5}}
+  scale: &scale {flight: {mode: legs, a: [0.0, -13.0], b: [0.0, -9.0], speed_mps: 0.7, accel_mps2: 0.5, hover_s: 0.5}}
   light: &light {light: {preset: late_afternoon}, camera: {exposure_ev: -0.3}}
   wave: &wave {id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90}
   walk: &walk {id: 1, action: walk, path: [[-3.0, 0.5], [3.0, 0.5]]}
