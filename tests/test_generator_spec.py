@@ -150,15 +150,23 @@ def test_shake_has_the_requested_rms_and_band():
     assert power[freqs > 1.5 * high].sum() < 0.01 * power.sum()   # band-limited, not white
 
 
-def test_cli_reports_a_bad_scene_and_writes_nothing(tmp_path):
+@pytest.mark.parametrize("text, line, key, words", [
+    ("seed: 1\nworld:\n  wind: {strenght: 2}\n", 3, "world.wind.strenght", "unknown key"),
+    ("seed: 1\ncamera:\n  fps: fast\n", 3, "camera.fps", "must be a number"),
+    ("seed: 1\nflight:\n  altitude_m: 900\n", 3, "flight.altitude_m", "between 1 and 200"),
+    (None, None, "<root>", "file not found"),
+])
+def test_cli_reports_bad_input_once_and_writes_nothing(tmp_path, text, line, key, words):
     scene = tmp_path / "bad.yaml"
-    scene.write_text("seed: 1\nworld:\n  wind: {strenght: 2}\n")
+    if text is not None:
+        scene.write_text(text)
     out = tmp_path / "clip"
     proc = subprocess.run([sys.executable, "-m", "benchmark.cli", "render", str(scene), "--out", str(out)],
                           cwd=REPO, capture_output=True, text=True)
     assert proc.returncode == 2
-    assert f"{scene}:3: key 'world.wind.strenght': unknown key" in proc.stderr
-    assert proc.stderr.strip().count("\n") == 0
+    where = f"{scene}:{line}" if line else f"{scene}"
+    assert proc.stderr.startswith(f"wavebench render: {where}: key '{key}': ")
+    assert words in proc.stderr and proc.stderr.count("\n") == 1          # one clear line
     assert not out.exists() and not (tmp_path / "clip.partial").exists()
 
 
