@@ -1,5 +1,5 @@
 # The two front-door commands: `make demo` (set up, run the main job) and `make test`.
-.PHONY: setup demo test bench-render bench-cpp bench-score
+.PHONY: setup demo test bench-render bench-cpp bench-score bench-scale
 VENV := .venv
 PY := $(VENV)/bin/python
 
@@ -20,3 +20,6 @@ bench-cpp: setup
 
 bench-score: setup
 	$(PY) -m benchmark.bench_score
+
+bench-scale: setup
+	$(PY) -m benchmark.bench_scale
