@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -74,7 +75,9 @@ def bench_throughput(work: Path, clips: int, duration: float, size: tuple[int, i
 def bench_memory(work: Path, clips: int, size: tuple[int, int]) -> None:
     suite = tiny_suite(work, "memory", clips, 0.3, size)
     cache = work / "cache-memory"
+    driver_before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     report = render_suite(suite, workers=1, cache_dir=cache, progress=False)
+    driver_after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
     order = {clip.id: i for i, clip in enumerate(suite.clips)}
     peaks = [r.peak_rss_mb for r in sorted(report.rendered, key=lambda r: order[r.clip_id])]
     tenth = max(1, len(peaks) // 10)
@@ -84,6 +87,7 @@ def bench_memory(work: Path, clips: int, size: tuple[int, int]) -> None:
           f"first {tenth} mean {first:.0f} MB, last {tenth} mean {last:.0f} MB, change {last - first:+.0f} MB "
           f"({(last - first) / first * 100:+.1f} %)")
     print("memory: per clip (MB): " + " ".join(f"{p:.0f}" for p in peaks))
+    print(f"memory: the driver process's peak RSS: {driver_before:.0f} MB before, {driver_after:.0f} MB after")
     shutil.rmtree(cache)
 
 
