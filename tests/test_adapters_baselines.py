@@ -1,4 +1,6 @@
 """The practitioner baselines (MOG2, dense flow) on hand-made clips under a panning camera."""
+import json
+
 import numpy as np
 import pytest
 
@@ -55,11 +57,14 @@ def test_flow_baseline_finds_the_waver_under_camera_pan(clips, runs):
 
 def test_mog2_stabilisation_keeps_the_panned_waver_stationary(clips, runs):
     truth = clips["wave-pan"]
-    window = round(4.0 * FPS)
-    on_waver = [track for t, tracks in enumerate(runs("mog2_periodic", "wave-pan").detections.frames) if t >= window
-                for track in tracks if overlaps(track.box, truth.frames[t][0].body)]
-    assert len(on_waver) >= (truth.num_frames - window) / 2
-    assert sum(track.stationary for track in on_waver) >= 0.8 * len(on_waver)  # it moved 40 px in the image
+    displacements = []  # camera-compensated, over a full 4 s window, of tracks on the waver
+    for line in runs("mog2_periodic", "wave-pan").raw_output.decode().splitlines():
+        record = json.loads(line)
+        body = truth.frames[record["frame"]][0].body
+        displacements += [t["displacement_px"] for t in record["tracks"]
+                          if t["frequency_hz"] is not None and overlaps(t["box"], body)]
+    assert len(displacements) >= 10
+    assert np.median(displacements) < BaselineParams().max_displacement_px / 2  # it moved 60 px in the image
 
 
 def test_same_frames_give_the_same_detections(clips, runs):

@@ -66,8 +66,22 @@ class EgoMotion:
         good = status.ravel() == 1
         if good.sum() < self.params.ego_min_matches:
             return np.eye(3)
-        H, _ = cv2.findHomography(corners[good], moved[good], cv2.RANSAC, 2.0)
-        return H if H is not None else np.eye(3)
+        H, inliers = cv2.findHomography(corners[good], moved[good], cv2.RANSAC, 2.0)
+        return H if plausible(H, inliers, max_scale_change=MAX_FRAME_SCALE_CHANGE) else np.eye(3)
+
+
+MAX_FRAME_SCALE_CHANGE = 0.1  # a frame-to-frame homography that zooms more than this is a bad fit
+MIN_INLIER_FRACTION = 0.5  # below it, RANSAC has fitted a moving object, not the ground
+
+
+def plausible(H, inliers, max_scale_change: float | None = None) -> bool:
+    """Whether a fitted homography describes the ground: most matches agree, little zoom."""
+    if H is None or inliers is None or inliers.mean() < MIN_INLIER_FRACTION:
+        return False
+    if max_scale_change is not None:
+        scale = np.sqrt(abs(np.linalg.det(H[:2, :2])))
+        return abs(scale - 1.0) <= max_scale_change
+    return True
 
 
 def fisher_periodicity(signal: np.ndarray, fps: float, params: BaselineParams) -> tuple[bool, float | None, float]:

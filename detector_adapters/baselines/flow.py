@@ -12,6 +12,7 @@ import cv2
 import numpy as np
 
 from .adapter import BaselineAdapter, MotionSource
+from .common import MAX_FRAME_SCALE_CHANGE, plausible
 
 GRID_STEP = 8  # pixels between the flow vectors that fit the homography
 MIN_RESIDUAL_PX = 0.6  # moving pixels: residual above this and above RESIDUAL_FACTOR x the median
@@ -38,8 +39,8 @@ class FlowSource(MotionSource):
             ys, xs = np.mgrid[GRID_STEP // 2:h:GRID_STEP, GRID_STEP // 2:w:GRID_STEP]
             self.grid = np.stack([xs.ravel(), ys.ravel()], axis=1).astype(np.float32)
         sampled = flow[self.grid[:, 1].astype(int), self.grid[:, 0].astype(int)]
-        H, _ = cv2.findHomography(self.grid, self.grid + sampled, cv2.RANSAC, 1.0)
-        if H is None:
+        H, inliers = cv2.findHomography(self.grid, self.grid + sampled, cv2.RANSAC, 1.0)
+        if not plausible(H, inliers, max_scale_change=MAX_FRAME_SCALE_CHANGE):
             H = np.eye(3)
         ys, xs = np.mgrid[0:h, 0:w].astype(np.float32)
         points = np.stack([xs, ys], axis=-1).reshape(-1, 1, 2)
@@ -57,7 +58,7 @@ class FlowSource(MotionSource):
 
 class FlowPeriodic(BaselineAdapter):
     name = "flow_periodic"
-    version = "2"
+    version = "3"
     description = "Farneback dense optical flow minus the fitted camera homography, blob tracking, Fisher periodicity test"
 
     def motion_source(self, fps: float) -> MotionSource:

@@ -1,7 +1,9 @@
 """MOG2 background subtraction on stabilised frames, with per-blob periodicity.
 
-The practitioner's recipe for a moving camera: estimate the frame-to-frame homography,
-warp each frame into the coordinates of an anchor frame, and run OpenCV's MOG2 there.
+The practitioner's recipe for a moving camera: register each frame to an anchor frame
+(corners of the anchor tracked into the current frame, starting from the chained
+frame-to-frame homography, so that errors do not accumulate), warp the frame into the
+anchor's coordinates, and run OpenCV's MOG2 there.
 When the view has drifted too far from the anchor, a second model anchored on the
 current frame learns for `warmup` frames before it replaces the first. The foreground
 is warped back into the current frame; its blobs are tracked, and the signal of a track
@@ -13,7 +15,7 @@ import cv2
 import numpy as np
 
 from .adapter import BaselineAdapter, MotionSource
-from .common import EgoMotion
+from .common import EgoMotion, plausible
 
 MAX_DRIFT = 0.5  # re-anchor when a corner of the view has moved this fraction of the width
 WARMUP_S = 0.5
@@ -23,10 +25,28 @@ KERNEL = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
 
 
 class _AnchoredModel:
-    def __init__(self, history: int):
+    def __init__(self, history: int, anchor_gray: np.ndarray, params):
         self.mog = cv2.createBackgroundSubtractorMOG2(history=history, varThreshold=16, detectShadows=True)
         self.H_anchor_cur = np.eye(3)  # maps a current working pixel to the anchor frame
+        self.anchor_gray = anchor_gray
+        self.anchor_corners = cv2.goodFeaturesToTrack(anchor_gray, params.ego_corners, 0.01, 7)
+        self.min_matches = params.ego_min_matches
         self.age = 0
+
+    def register(self, gray: np.ndarray, H_prev_cur: np.ndarray) -> None:
+        """Update H_anchor_cur: chain the frame-to-frame motion, then re-fit to the anchor's corners."""
+        self.H_anchor_cur = self.H_anchor_cur @ H_prev_cur
+        if self.anchor_corners is None or len(self.anchor_corners) < self.min_matches:
+            return
+        guess = cv2.perspectiveTransform(self.anchor_corners, np.linalg.inv(self.H_anchor_cur)).astype(np.float32)
+        moved, status, _ = cv2.calcOpticalFlowPyrLK(self.anchor_gray, gray, self.anchor_corners, guess,
+                                                    winSize=(15, 15), maxLevel=2, flags=cv2.OPTFLOW_USE_INITIAL_FLOW)
+        good = status.ravel() == 1
+        if good.sum() < self.min_matches:
+            return
+        H_cur_anchor, inliers = cv2.findHomography(self.anchor_corners[good], moved[good], cv2.RANSAC, 2.0)
+        if plausible(H_cur_anchor, inliers):
+            self.H_anchor_cur = np.linalg.inv(H_cur_anchor)
 
     def drift(self, width: int, height: int) -> float:
         corners = np.array([[[0, 0]], [[width, 0]], [[0, height]], [[width, height]]], dtype=np.float64)
@@ -45,28 +65,29 @@ class _AnchoredModel:
 
 class Mog2Source(MotionSource):
     def __init__(self, fps: float, params):
+        self.params = params
         self.ego = EgoMotion(params)
         self.history = max(10, round(HISTORY_S * fps))
         self.warmup = max(2, round(WARMUP_S * fps))
-        self.models = [_AnchoredModel(self.history)]
+        self.models: list[_AnchoredModel] = []
 
     def step(self, image, gray, clock):
         H = self.ego.step(gray)
         clock.lap("ego_motion")
         H_prev_cur = np.linalg.inv(H)
         for model in self.models:
-            model.H_anchor_cur = model.H_anchor_cur @ H_prev_cur
+            model.register(gray, H_prev_cur)
         h, w = gray.shape
-        if len(self.models) == 1 and self.models[0].drift(w, h) > MAX_DRIFT:
-            self.models.append(_AnchoredModel(self.history))
+        if not self.models or (len(self.models) == 1 and self.models[0].drift(w, h) > MAX_DRIFT):
+            self.models.append(_AnchoredModel(self.history, gray, self.params))
         outputs = [model.apply(image) for model in self.models]
         if len(self.models) == 2 and self.models[1].age >= self.warmup:
             self.models.pop(0)
             outputs.pop(0)
         foreground = outputs[0]
         clock.lap("background")
+        # no opening: it erases arms a few pixels wide; the blob size limits drop the noise
         mask = cv2.morphologyEx(foreground, cv2.MORPH_CLOSE, KERNEL)
-        mask = cv2.morphologyEx(mask, cv2.MORPH_OPEN, KERNEL)
         merge = 2 * round(MERGE_FRACTION * w / 2) + 1
         mask = cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (merge, merge)))
         clock.lap("morphology")
@@ -75,7 +96,7 @@ class Mog2Source(MotionSource):
 
 class Mog2Periodic(BaselineAdapter):
     name = "mog2_periodic"
-    version = "1"
+    version = "3"
     description = "MOG2 background subtraction on stabilised frames, blob tracking, Fisher periodicity test"
 
     def motion_source(self, fps: float) -> MotionSource:
