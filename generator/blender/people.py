@@ -23,7 +23,7 @@ from generator.humans.truth import instance_pixels, person_truth
 
 UPPER_BONES = ("spine_02", "spine_03", "neck_01", "head", "clavicle", "upperarm", "lowerarm", "hand",
                "thumb", "index", "middle", "ring", "pinky")
-DECIMATE_RATIO = 0.25
+DECIMATE_RATIO = 0.15
 HAND_POINT_BONES = {"left": ("hand_l", "middle_01_l"), "right": ("hand_r", "middle_01_r")}
 
 
