@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import time
 from pathlib import Path
 
@@ -61,9 +62,11 @@ def adapter_lines(ann: dict) -> list[str]:
     return lines
 
 
-def main() -> int:
-    raw = [annotations(i) for i in range(CLIPS)]
-    outputs = [adapter_lines(a) for a in raw]
+REPEATS = 3  # the machine is shared: every repetition is printed, the best is the verdict
+
+
+def score_everything(raw: list, outputs: list) -> tuple[dict, float, dict]:
+    """One timed pass: (stage -> wall seconds, CPU seconds, the leaderboard)."""
     stages = {}
     cpu_start = time.process_time()
     start = time.perf_counter()
@@ -83,12 +86,22 @@ def main() -> int:
                for t, s in zip(truths, scores)]
     board = build(results, "bench", "bench")
     stages["leaderboard"] = time.perf_counter() - start
-    cpu = time.process_time() - cpu_start
-    print(f"scoring {CLIPS} clips x {FRAMES} frames ({CLIPS * FRAMES} frames, 2 persons and 3 tracks per frame)")
-    for name, seconds in stages.items():
-        print(f"  {name:<22} {seconds:7.3f} s")
-    total = sum(stages.values())
-    print(f"  {'total':<22} {total:7.3f} s wall, {cpu:.3f} s CPU   (target < 2 s wall: {'met' if total < 2.0 else 'MISSED'})")
+    return stages, time.process_time() - cpu_start, board
+
+
+def main() -> int:
+    raw = [annotations(i) for i in range(CLIPS)]
+    outputs = [adapter_lines(a) for a in raw]
+    print(f"scoring {CLIPS} clips x {FRAMES} frames ({CLIPS * FRAMES} frames, 2 persons and 3 tracks per frame), "
+          f"{REPEATS} repetitions; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    best = None
+    for repeat in range(1, REPEATS + 1):
+        stages, cpu, board = score_everything(raw, outputs)
+        total = sum(stages.values())
+        parts = ", ".join(f"{name} {seconds:.3f}" for name, seconds in stages.items())
+        print(f"  run {repeat}: {total:.3f} s wall, {cpu:.3f} s CPU  ({parts})")
+        best = total if best is None else min(best, total)
+    print(f"  best: {best:.3f} s wall   (target < 2 s: {'met' if best < 2.0 else 'MISSED'})")
     m = board["rows"][0]["metrics"]
     print(f"  check: DR {m['dr']:.2f}, trials {m['trials']}, FA/min {m['false_alarms_per_min']:.2f}")
     return 0

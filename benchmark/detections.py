@@ -77,7 +77,8 @@ def _track(raw, number: int, index: int, dropped: dict) -> Track | None:
     if type(raw) is not dict:
         raise MalformedOutput(f"{_where(number, index)}: a track must be an object, got {type(raw).__name__}")
     box = raw.get("box")
-    if not (type(box) is list and len(box) == 4 and all(type(v) in _COORD_TYPES for v in box)):
+    if not (type(box) is list and len(box) == 4 and type(box[0]) in _COORD_TYPES and type(box[1]) in _COORD_TYPES
+            and type(box[2]) in _COORD_TYPES and type(box[3]) in _COORD_TYPES):
         raise MalformedOutput(f"{_where(number, index)}: key 'box' must be a list of four numbers, got {box!r}")
     periodic, stationary = raw.get("periodic", False), raw.get("stationary", False)
     if type(periodic) is not bool or type(stationary) is not bool:

@@ -27,7 +27,7 @@ def summarize(results: list[dict]) -> dict:
     signal = [s for s in scores if s["kind"] == "signal"]
     no_signal = [s for s in scores if s["kind"] == "no_signal"]
     n_signal = len(signal)
-    correct = sum(s["outcome"] == "correct" for s in signal)
+    correct = sum(s["outcome"] in ("correct", "detected") for s in signal)  # "detected": box-less real clips
     false_pos = sum(s["outcome"] == "false_positive" for s in signal)
     table3 = {}
     for group in ("walk", "run", "walk_run"):
@@ -47,6 +47,7 @@ def summarize(results: list[dict]) -> dict:
     return {
         "clips": len(results), "errors": len(results) - len(ok),
         "signal_clips": n_signal,
+        "signal_clips_without_boxes": sum(s.get("box_metrics") is False for s in signal),
         "dr": _ratio(correct, n_signal), "fdr": _ratio(false_pos, n_signal),
         "mr": _ratio(n_signal - correct - false_pos, n_signal),
         "no_signal_clips": len(no_signal),

@@ -72,12 +72,18 @@ def table3_group(actions) -> str | None:
 
 def score_clip(truth: ClipTruth, detections: Detections) -> dict:
     """Every per-clip quantity the leaderboard aggregates (JSON-ready)."""
+    if truth.box_labels == "none":
+        return score_clip_level(truth, detections)
     first_correct = first_signal_box = None
     any_false = False
     false_onsets, previous_false = 0, False
     tp = fp = fn = 0
     classes_per_frame = []
     for t, (persons, tracks) in enumerate(zip(truth.frames, detections.frames)):
+        if truth.labelled is not None and not truth.labelled[t]:
+            classes_per_frame.append([])  # real footage: a frame without boxes is not judged
+            previous_false = False
+            continue
         signallers = [p for p in persons if p.signalling]
         boxes = [tr.box for tr in tracks if tr.is_signal]
         classes = [classify(box, signallers) for box in boxes]
@@ -114,6 +120,36 @@ def score_clip(truth: ClipTruth, detections: Detections) -> dict:
         "duration_s": truth.duration_s,
         "frame_tp": tp, "frame_fp": fp, "frame_fn": fn,
         "trial": score_trial(truth, classes_per_frame),
+    }
+
+
+def score_clip_level(truth: ClipTruth, detections: Detections) -> dict:
+    """A real clip labelled without boxes (docs/real-footage.md): judged only in time.
+
+    A signal clip is *detected* when any signal box appears inside its gesture window; a
+    signal box outside the window is a false alarm; a clip that does not signal is a false
+    detection when any signal box appears. Box-dependent numbers are n/a (`box_metrics`).
+    """
+    window = truth.clip_gesture
+    first_inside, any_box, onsets, previous = None, False, 0, False
+    for t, tracks in enumerate(detections.frames):
+        signal = any(track.is_signal for track in tracks)
+        inside = window is not None and window[0] <= t < window[1]
+        if signal and inside and first_inside is None:
+            first_inside = t
+        false = signal and not inside
+        onsets += false and not previous
+        previous, any_box = false, any_box or signal
+    if window is not None:
+        kind, outcome = "signal", "detected" if first_inside is not None else "miss"
+    else:
+        kind, outcome = "no_signal", "false_detection" if any_box else "clean"
+    return {
+        "kind": kind, "outcome": outcome, "box_metrics": False,
+        "table3_group": table3_group(truth.actions) if kind == "no_signal" else None,
+        "gesture_start_frame": window[0] if window else None, "first_correct_frame": None,
+        "time_to_detection_s": None, "false_alarms": onsets, "duration_s": truth.duration_s,
+        "frame_tp": 0, "frame_fp": 0, "frame_fn": 0, "trial": None,
     }
 
 

@@ -61,6 +61,12 @@ class ClipTruth:
     camera_centres: np.ndarray | None = None  # (num_frames, 3) world-frame camera centres
     legs: list | None = None  # explicit leg start frames from annotations["flight"]["legs"]
     actions: frozenset = field(default_factory=frozenset)
+    # Real footage (docs/real-footage.md): which frames carry boxes ("all", "partial", "none");
+    # for "partial", labelled[t] says whether frame t does; for "none", the clip-level gesture
+    # window [start, end) in frames (None for a clip that does not signal).
+    box_labels: str = "all"
+    labelled: list | None = None
+    clip_gesture: tuple | None = None
 
     @property
     def duration_s(self) -> float:
@@ -72,6 +78,8 @@ class ClipTruth:
 
     def signal_frames(self) -> list[int]:
         """Frames in which somebody is signalling (docs/metrics.md), in order."""
+        if self.clip_gesture is not None:
+            return list(range(*self.clip_gesture))
         return self._signal_frames
 
     def has_subject(self) -> bool:
@@ -80,7 +88,7 @@ class ClipTruth:
 
 
 def _box(value):
-    return None if value is None else tuple(map(float, value))
+    return None if value is None else tuple(value)  # JSON numbers already; ints work as they are
 
 
 def _person(raw: dict, width: float, height: float) -> Person:
@@ -148,6 +156,10 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
             rotations[index], translations[index] = camera["R_wc"], camera["t_wc"]
     centres = -np.einsum("nji,nj->ni", rotations, translations)  # C = -R_wc^T t_wc per frame
     legs = (ann.get("flight") or {}).get("legs")
+    labels = ann.get("labels") or {}
+    if labels.get("clip_action"):
+        actions.add(labels["clip_action"])
+    box_labels = labels.get("boxes", "all")
     return ClipTruth(
         clip_id=str(ann.get("clip_id", clip_dir.name)), path=clip_dir, fps=float(ann["fps"]),
         width=int(ann.get("width", 0)), height=int(ann.get("height", 0)), num_frames=num_frames,
@@ -156,8 +168,20 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
         blender_version=str(ann.get("blender_version", "?")),
         frames=frames, camera_centres=None if np.isnan(centres).all() else centres,
         legs=[int(leg["start_frame"]) for leg in legs] if legs else None,
-        actions=frozenset(actions),
+        actions=frozenset(actions), box_labels=box_labels,
+        labelled=[bool(persons) for persons in frames] if box_labels == "partial" else None,
+        clip_gesture=_clip_gesture(labels, float(ann["fps"]), num_frames) if box_labels == "none" else None,
     )
+
+
+def _clip_gesture(labels: dict, fps: float, num_frames: int) -> tuple | None:
+    """[start, end) frames of a box-less clip's signal, from labels.gesture (seconds)."""
+    if labels.get("clip_action") != SIGNAL_ACTION:
+        return None
+    gesture = labels.get("gesture") or {}
+    start = gesture.get("start_s") or 0.0
+    end = gesture.get("end_s")
+    return (math.ceil(start * fps), num_frames if end is None else min(num_frames, math.ceil(end * fps)))
 
 
 def find_clips(folder: str | Path) -> list[Path]:

@@ -1,5 +1,6 @@
 """The scorer on hand-made detections: the paper's protocol (Tables II-IV) and the modern metrics."""
 import json
+from pathlib import Path
 
 import pytest
 
@@ -7,7 +8,7 @@ from benchmark.detections import MalformedOutput, parse_lines
 from benchmark.leaderboard import summarize
 from benchmark.scoring import HAND_MARGIN, score_clip
 from benchmark.trials import leg_starts
-from benchmark.truth import ClipError, load_clip
+from benchmark.truth import ClipError, load_clip, truth_from_annotations
 from handmade_clips import Figure, back_and_forth, write_clip
 
 FPS, FRAMES = 15.0, 30
@@ -242,3 +243,38 @@ def test_incomplete_or_tampered_clips_are_refused(tmp_path):
     (clip / "COMPLETE").unlink()
     with pytest.raises(ClipError, match="no COMPLETE marker"):
         load_clip(clip)
+
+
+def real_truth(action, boxes="none", gesture=None, persons=None, frames=30):
+    """Annotations as benchmark/real_footage.py writes them for real video."""
+    ann = {"format": "wavebench-clip/1", "clip_id": f"real-{action}", "fps": FPS, "width": 160, "height": 120,
+           "num_frames": frames, "conditions": {"light": "sunny"},
+           "labels": {"clip_action": action, "boxes": boxes, "gesture": gesture},
+           "frames": [{"index": t, "camera": None, "H_to_prev": None, "persons": (persons or {}).get(t, [])}
+                      for t in range(frames)]}
+    return truth_from_annotations(ann, Path("real"))
+
+
+def test_real_clip_without_boxes_is_judged_in_time_only():
+    truth = real_truth("wave_both", gesture={"start_s": 1.0, "end_s": 2.0})  # frames 15..29
+    inside = score(truth, [line(t, OFF_BODY) if t == 20 else line(t) for t in range(FRAMES)])
+    assert (inside["kind"], inside["outcome"], inside["false_alarms"]) == ("signal", "detected", 0)
+    before = score(truth, [line(t, OFF_BODY) if t == 5 else line(t) for t in range(FRAMES)])
+    assert (before["outcome"], before["false_alarms"]) == ("miss", 1)
+    m = summarize([{"status": "ok", "num_frames": FRAMES, "score": s,
+                    "runtime": {"wall_s": 1.0, "ms_total_reported": 0.0, "frames_reported": 0}} for s in (inside, before)])
+    assert (m["dr"], m["mr"], m["signal_clips_without_boxes"]) == (0.5, 0.5, 2)
+    assert m["precision"] is None and m["recall"] is None and m["ttd_median_s"] is None
+    walk = real_truth("walk")
+    s = score(walk, [line(t, OFF_BODY) if t == 3 else line(t) for t in range(FRAMES)])
+    assert (s["kind"], s["outcome"], s["table3_group"]) == ("no_signal", "false_detection", "walk")
+
+
+def test_real_clip_with_partial_boxes_judges_only_labelled_frames(clips):
+    drawn = {t: clips["wave"].frames[t][0] for t in range(10, 20)}  # boxes only on frames 10..19
+    persons = {t: [{"id": 1, "action": "wave_both", "gesture_active": True, "box_visible": list(p.body),
+                    "box_upper": list(p.upper), "hands": [{"xy": list(h)} for h in p.hands]}]
+               for t, p in drawn.items()}
+    truth = real_truth("wave_both", boxes="partial", persons=persons)
+    s = score(truth, [line(t, OFF_BODY) if t < 10 else line(t, upper(clips["wave"], t)) for t in range(FRAMES)])
+    assert (s["outcome"], s["false_alarms"], s["frame_tp"], s["frame_fp"]) == ("correct", 0, 10, 0)
