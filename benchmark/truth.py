@@ -97,9 +97,18 @@ def _person(raw: dict, width: float, height: float) -> Person:
     return Person(
         id=raw.get("id"), action=raw.get("action", ""), signalling=is_signalling(raw),
         body=union(visible, upper) if visible is not None else None, upper=upper,
-        hands=tuple((min(max(float(h["xy"][0]), 0.0), width), min(max(float(h["xy"][1]), 0.0), height))
-                    for h in raw.get("hands") or []),
+        hands=tuple(_in_image(h["xy"], width, height) for h in raw.get("hands") or ()),
     )
+
+
+def _in_image(xy, width: float, height: float) -> tuple:
+    """A point moved to the nearest point of the image when it lies outside."""
+    x, y = xy
+    if not 0.0 <= x <= width:
+        x = min(max(x, 0.0), width)
+    if not 0.0 <= y <= height:
+        y = min(max(y, 0.0), height)
+    return (x, y)
 
 
 def check_complete(clip_dir: Path) -> dict:
