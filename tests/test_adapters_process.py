@@ -231,3 +231,24 @@ def test_interrupting_a_run_kills_the_adapter_and_leaves_no_leaderboard(tmp_path
     for pid in pid_file.read_text().split():
         assert not alive(int(pid))
     assert not (out / "leaderboard.json").exists()
+
+
+def test_an_adapter_that_cannot_prepare_costs_its_own_clips_only(tmp_path, clip_folder):
+    from benchmark.harness import SuiteInfo, run_adapters
+    from benchmark.truth import find_clips
+    from detector_adapters.base import Adapter
+
+    class Unbuildable(Adapter):
+        name = "unbuildable"
+
+        def prepare(self):
+            raise RuntimeError("cmake: no such compiler")
+
+        def command(self, frames_dir, fps):
+            raise AssertionError("never started")
+
+    results = run_adapters(find_clips(clip_folder), [Unbuildable(), Registry().get("null")], tmp_path, SuiteInfo("mini", "h"))
+    failed = [r for r in results if r["adapter"] == "unbuildable"]
+    assert len(failed) == 3 and all(r["status"] == "prepare_failed" for r in failed)
+    assert "prepare failed: RuntimeError: cmake: no such compiler" in failed[0]["reason"]
+    assert all(r["status"] == "ok" for r in results if r["adapter"] == "null")
