@@ -12,6 +12,8 @@ a signal box is
 """
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 from .detections import Detections
 from .trials import score_trial
 from .truth import ClipTruth
@@ -70,56 +72,72 @@ def table3_group(actions) -> str | None:
     return "walk_run" if walk and run else "walk" if walk else "run" if run else None
 
 
-def score_clip(truth: ClipTruth, detections: Detections) -> dict:
-    """Every per-clip quantity the leaderboard aggregates (JSON-ready)."""
-    if truth.box_labels == "none":
-        return score_clip_level(truth, detections)
-    first_correct = first_signal_box = None
-    any_false = False
-    false_onsets, previous_false = 0, False
-    tp = fp = fn = 0
-    classes_per_frame = []
+@dataclass
+class FrameTally:
+    """What the frames of one clip add up to (the paper's per-clip outcome is decided from it)."""
+
+    first_correct: int | None = None
+    first_signal_box: int | None = None
+    any_false: bool = False
+    false_alarms: int = 0  # onsets of runs of frames with a false box
+    tp: int = 0
+    fp: int = 0
+    fn: int = 0
+    classes_per_frame: list = field(default_factory=list)
+
+
+def tally_frames(truth: ClipTruth, detections: Detections) -> FrameTally:
+    tally, previous_false = FrameTally(), False
     for t, (persons, tracks) in enumerate(zip(truth.frames, detections.frames)):
         if truth.labelled is not None and not truth.labelled[t]:
-            classes_per_frame.append([])  # real footage: a frame without boxes is not judged
+            tally.classes_per_frame.append([])  # real footage: a frame without boxes is not judged
             previous_false = False
             continue
         signallers = [p for p in persons if p.signalling]
         boxes = [tr.box for tr in tracks if tr.is_signal]
         classes = [classify(box, signallers) for box in boxes]
-        classes_per_frame.append(classes)
-        if boxes and first_signal_box is None:
-            first_signal_box = t
-        if CORRECT in classes and first_correct is None:
-            first_correct = t
+        tally.classes_per_frame.append(classes)
+        if boxes and tally.first_signal_box is None:
+            tally.first_signal_box = t
+        if CORRECT in classes and tally.first_correct is None:
+            tally.first_correct = t
         has_false = FALSE in classes
-        any_false = any_false or has_false
-        false_onsets += has_false and not previous_false
+        tally.any_false = tally.any_false or has_false
+        tally.false_alarms += has_false and not previous_false
         previous_false = has_false
         truth_boxes = [p.upper for p in signallers]
         matched = match_count(boxes, truth_boxes) if boxes and truth_boxes else 0
-        tp += matched
-        fp += len(boxes) - matched
-        fn += len(truth_boxes) - matched
+        tally.tp += matched
+        tally.fp += len(boxes) - matched
+        tally.fn += len(truth_boxes) - matched
+    return tally
+
+
+def score_clip(truth: ClipTruth, detections: Detections) -> dict:
+    """Every per-clip quantity the leaderboard aggregates (JSON-ready)."""
+    if truth.box_labels == "none":
+        return score_clip_level(truth, detections)
+    tally = tally_frames(truth, detections)
     signal_frames = truth.signal_frames()
     gesture_start = signal_frames[0] if signal_frames else None
     if gesture_start is not None:
         kind = "signal"
-        outcome = "correct" if first_correct is not None else "false_positive" if any_false else "miss"
+        outcome = "correct" if tally.first_correct is not None else "false_positive" if tally.any_false else "miss"
     else:
         kind = "no_signal"
-        outcome = "false_detection" if first_signal_box is not None else "clean"
+        outcome = "false_detection" if tally.first_signal_box is not None else "clean"
+    first = tally.first_correct
     return {
         "kind": kind,
         "outcome": outcome,
         "table3_group": table3_group(truth.actions) if kind == "no_signal" else None,
         "gesture_start_frame": gesture_start,
-        "first_correct_frame": first_correct,
-        "time_to_detection_s": (first_correct - gesture_start) / truth.fps if first_correct is not None else None,
-        "false_alarms": false_onsets,
+        "first_correct_frame": first,
+        "time_to_detection_s": (first - gesture_start) / truth.fps if first is not None else None,
+        "false_alarms": tally.false_alarms,
         "duration_s": truth.duration_s,
-        "frame_tp": tp, "frame_fp": fp, "frame_fn": fn,
-        "trial": score_trial(truth, classes_per_frame),
+        "frame_tp": tally.tp, "frame_fp": tally.fp, "frame_fn": tally.fn,
+        "trial": score_trial(truth, tally.classes_per_frame),
     }
 
 
