@@ -1,6 +1,7 @@
 """The leaderboard page in a real headless chromium (Debian's), driven over the DevTools pipe."""
 import json
 import os
+import select
 import shutil
 import subprocess
 
@@ -10,6 +11,7 @@ from benchmark.cli import main as wavebench
 from handmade_clips import Figure, write_clip
 
 CHROMIUM = "/usr/bin/chromium"
+REPLY_TIMEOUT_S = 30
 PAGE_FACTS = """JSON.stringify({
   rows: [...document.querySelectorAll('#leaderboard tr')].map(r => [...r.cells].map(c => c.innerText.trim())),
   images: [...document.images].map(i => ({src: i.getAttribute('src'), complete: i.complete, width: i.naturalWidth})),
@@ -38,6 +40,9 @@ class DevToolsPipe:
 
     def _read_message(self) -> dict:
         while b"\0" not in self._buffer:
+            ready, _, _ = select.select([self._from_chrome], [], [], REPLY_TIMEOUT_S)
+            if not ready:
+                raise RuntimeError(f"chromium sent nothing for {REPLY_TIMEOUT_S} s")
             chunk = os.read(self._from_chrome, 65536)
             if not chunk:
                 raise RuntimeError("chromium closed the DevTools pipe")
