@@ -12,13 +12,13 @@ import math
 
 import bpy
 import numpy as np
-from mathutils import Matrix, Quaternion
+from mathutils import Matrix
 
 from generator.blender.people_look import assign_materials
 from generator.humans.body import macros_of
 from generator.humans.mesh import build_body
 from generator.humans.motion import actor_state
-from generator.humans.pose import local_rotations, solve_pose
+from generator.humans.pose import DRIVEN_BONES, solve_pose
 from generator.humans.truth import instance_pixels, person_truth
 
 UPPER_BONES = ("spine_02", "spine_03", "neck_01", "head", "clavicle", "upperarm", "lowerarm", "hand",
@@ -51,15 +51,19 @@ class Person:
         mod.object = self.armature
         self.mesh_obj.pass_index = actor["instance_id"]
         self.rest_rot = {b.name: np.array(b.matrix_local.to_3x3()) for b in self.armature.data.bones}
+        self.pose_bones = {pb.name: pb for pb in self.armature.pose.bones}
+        for pb in self.armature.pose.bones:
+            pb.rotation_mode = "QUATERNION"
 
     def pose(self, t: float) -> None:
         state = actor_state(self.actor, t)
         g, root_offset, _ = solve_pose(self.bones_rest, state.params)
-        local = local_rotations(self.bones_rest, g)
-        for pb in self.armature.pose.bones:
-            rb = self.rest_rot[pb.name]
-            pb.rotation_mode = "QUATERNION"
-            pb.rotation_quaternion = Matrix((rb.T @ local[pb.name] @ rb).tolist()).to_quaternion()
+        for name in DRIVEN_BONES:
+            # Local rotation about the head, relative to the posed parent, in body axes
+            # (R = G_parent^T G), expressed in the bone's rest axes Rb: Rb^T R Rb.
+            rb = self.rest_rot[name]
+            local = g[self.bones_rest[name]["parent"]].T @ g[name]
+            self.pose_bones[name].rotation_quaternion = Matrix((rb.T @ local @ rb).tolist()).to_quaternion()
         yaw = math.radians(state.heading_deg + 90.0)   # body -y onto the heading
         c, s = math.cos(yaw), math.sin(yaw)
         off = np.array([c * root_offset[0] - s * root_offset[1], s * root_offset[0] + c * root_offset[1],

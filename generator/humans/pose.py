@@ -13,6 +13,9 @@ import numpy as np
 
 SIDES = ("l", "r")
 SPINE = ("spine_01", "spine_02", "spine_03")
+# The bones global_rotations drives; every other bone keeps its parent's rotation (local = I).
+DRIVEN_BONES = (*SPINE, "neck_01", *(f"{b}_{s}" for s in ("l", "r")
+                                      for b in ("upperarm", "lowerarm", "thigh", "calf", "foot")))
 
 
 def rot_x(a: float) -> np.ndarray:
@@ -148,13 +151,6 @@ def _parents_first(bones: dict) -> list[str]:
     return order
 
 
-def local_rotations(bones: dict, g: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
-    """R_i = G_parent^T G_i: the rotation of each bone relative to its posed parent, in the
-    body (rest armature) frame. A Blender pose bone with rest matrix rotation Rb takes
-    Rb^T R_i Rb as its local rotation."""
-    return {n: (g[bones[n]["parent"]].T @ g[n] if bones[n]["parent"] else g[n]) for n in bones}
-
-
 def forward_kinematics(bones: dict, g: dict[str, np.ndarray], root_offset=np.zeros(3)) -> dict:
     """Posed head and tail of every bone (body frame, before the root lift)."""
     heads, tails = {}, {}
@@ -179,9 +175,10 @@ def solve_pose(bones: dict, p: PoseParams) -> tuple[dict, np.ndarray, dict]:
     """Global rotations, the root translation (body frame) and the posed joints for pose p."""
     g = global_rotations(bones, p)
     offset = np.asarray(p.root_offset, dtype=float).copy()
+    fk = forward_kinematics(bones, g)
     if p.keep_feet_down:
-        fk = forward_kinematics(bones, g)
         rest_low = min(np.asarray(bones[n][k])[2] for k, n in FOOT_POINTS)
         posed_low = min(fk[k][n][2] for k, n in FOOT_POINTS)
         offset[2] += rest_low - posed_low
-    return g, offset, forward_kinematics(bones, g, offset)
+    fk = {end: {n: v + offset for n, v in pts.items()} for end, pts in fk.items()}
+    return g, offset, fk
