@@ -46,10 +46,11 @@ SHAKE = {
 SHAKE_COMPONENTS_PER_AXIS = 6
 
 # Chosen by measurement on a 2-core machine at 640x480 (docs/scene-format.md, `make bench-render`).
-# draft: Workbench (samples = anti-aliasing samples, 1 means FXAA) plus a 1-sample Cycles pass
-# for depth and instance ids. final: Cycles on the CPU.
+# draft: Workbench colour (antialiasing: Workbench's own, "off" costs ~0.05 CPU-s per frame,
+# "fxaa" ~0.17) plus a 1-sample Cycles pass for depth and instance ids. final: Cycles on the
+# CPU (samples per pixel; antialiasing comes from the samples and Cycles' pixel filter).
 RENDER = {
-    "draft": {"engine": "workbench", "samples": 1, "denoise": False, "max_bounces": 0},
-    "final": {"engine": "cycles", "samples": 2, "denoise": False, "max_bounces": 0},
+    "draft": {"engine": "workbench", "antialiasing": "off", "samples": 1, "denoise": False, "max_bounces": 0},
+    "final": {"engine": "cycles", "antialiasing": "filter", "samples": 2, "denoise": False, "max_bounces": 0},
 }
-WORKBENCH_AA = {1: "FXAA", 5: "5", 8: "8", 11: "11", 16: "16", 32: "32"}
+WORKBENCH_AA = {"off": "OFF", "fxaa": "FXAA", "5": "5", "8": "8", "11": "11", "16": "16", "32": "32"}

@@ -143,7 +143,9 @@ SCHEMA: dict = {
     "render": {
         "preset": Field(TEXT, "draft", choices=tuple(presets.RENDER)),
         "engine": Field(TEXT, choices=("workbench", "cycles"), nullable=True, help="follows from the preset"),
-        "samples": Field(INTEGER, min=1, max=4096, nullable=True),
+        "antialiasing": Field(TEXT, choices=(*presets.WORKBENCH_AA, "filter"), nullable=True,
+                              help="draft: Workbench's (off, fxaa, 5..32 samples); final: filter"),
+        "samples": Field(INTEGER, min=1, max=4096, nullable=True, help="final: Cycles samples per pixel"),
         "denoise": Field(BOOLEAN, nullable=True),
         "max_bounces": Field(INTEGER, min=0, max=32, nullable=True),
         "preview": Field(BOOLEAN, True, help="write preview.mp4"),
@@ -274,9 +276,11 @@ def _resolve_frames(doc: SpecDocument, spec: dict) -> None:
 
 def _resolve_render(doc: SpecDocument, spec: dict) -> None:
     render = spec["render"]
-    if render["engine"] == "workbench" and render["samples"] not in presets.WORKBENCH_AA:
-        raise doc.error(("render", "samples"), "the draft preset (Workbench) takes anti-aliasing samples "
-                        f"{', '.join(map(str, presets.WORKBENCH_AA))}, got {render['samples']}")
+    workbench = render["engine"] == "workbench"
+    if workbench != (render["antialiasing"] in presets.WORKBENCH_AA):
+        allowed = ", ".join(presets.WORKBENCH_AA) if workbench else "filter"
+        raise doc.error(("render", "antialiasing"), f"the {render['preset']} preset takes {allowed}, "
+                        f"got {render['antialiasing']}")
 
 
 def _check_flight(doc: SpecDocument, spec: dict) -> None:

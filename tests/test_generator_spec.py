@@ -33,7 +33,7 @@ def error_of(text: str) -> SpecError:
     ("world:\n  trees:\n    count: 2.5\n", 3, "world.trees.count", "whole number"),
     ("light:\n  preset: dusk\n", 2, "light.preset", "one of sunny, overcast"),
     ("camera:\n  resolution: [640]\n", 2, "camera.resolution", "list of 2 numbers"),
-    ("render:\n  preset: draft\n  samples: 3\n", 3, "render.samples", "anti-aliasing samples"),
+    ("render:\n  preset: final\n  antialiasing: fxaa\n", 3, "render.antialiasing", "takes filter"),
     ("duration: 1\nframes: [10, 99]\n", 2, "frames", "0 <= first < end <= 30"),
     ("camera:\n  gimbal_pitch_deg: -10\n", 2, "camera.gimbal_pitch_deg", "horizon"),
     ("world:\n  extent_m: [10, 10]\n", 2, "world.extent_m", "past the edge of the world"),

@@ -63,10 +63,10 @@ def _cycles(scene: bpy.types.Scene, samples: int, denoise: bool, bounces: int, s
     scene.render.use_persistent_data = True
 
 
-def _workbench(scene: bpy.types.Scene, samples: int) -> None:
-    """Draft colour: unlit albedo (no cast shadows, no shading), anti-aliased."""
+def _workbench(scene: bpy.types.Scene, antialiasing: str) -> None:
+    """Draft colour: unlit albedo (no cast shadows, no shading)."""
     scene.render.engine = "BLENDER_WORKBENCH"
-    scene.display.render_aa = WORKBENCH_AA[samples]
+    scene.display.render_aa = WORKBENCH_AA[antialiasing]
     shading = scene.display.shading
     shading.light = "FLAT"                       # albedo as is; Renderer scales it by the light
     shading.color_type = "TEXTURE"
@@ -111,7 +111,7 @@ class Renderer:
             _cycles(scene, render["samples"], render["denoise"], render["max_bounces"], spec["seed"])
             self.gain = np.ones(3, np.float32)
         else:
-            _workbench(scene, render["samples"])
+            _workbench(scene, render["antialiasing"])
             self.gain = light_setup.draft_gain(spec["light"])
         scene.view_layers[0].use_pass_z = False
         self.gt_scene = self._gt_scene(scene, width, height)
