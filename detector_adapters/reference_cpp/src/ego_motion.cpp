@@ -1,12 +1,15 @@
 #include "ego_motion.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <opencv2/calib3d.hpp>
 
 #include "geometry.hpp"
 
 namespace refdet {
 
-std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matches,
+std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matches, cv::Size frame,
                                                       std::string& failure) const {
     const int n = static_cast<int>(matches.cur.size());
     if (n < params_.min_matches) {
@@ -32,6 +35,24 @@ std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matc
         return std::nullopt;
     }
     out.inlier.assign(mask.ptr<unsigned char>(), mask.ptr<unsigned char>() + n);
+    const int inliers = static_cast<int>(std::count_if(out.inlier.begin(), out.inlier.end(), [](unsigned char v) { return v != 0; }));
+    if (inliers < params_.min_matches) {
+        failure = "motion estimation failed: " + std::to_string(inliers) + " inliers < min_matches " +
+                  std::to_string(params_.min_matches);
+        return std::nullopt;
+    }
+    const double diagonal = std::hypot(frame.width, frame.height);
+    const cv::Point2d corners[4] = {{0, 0}, {double(frame.width), 0}, {0, double(frame.height)},
+                                    {double(frame.width), double(frame.height)}};
+    for (const auto& c : corners) {
+        if (cv::norm(apply_homography(out.t_to_prev, c) - c) > params_.homography_max_shift * diagonal) {
+            char limit[32];
+            std::snprintf(limit, sizeof limit, "%g", params_.homography_max_shift);
+            failure = std::string("motion estimation failed: homography moves a frame corner by more than ") +
+                      limit + " of the diagonal";
+            return std::nullopt;
+        }
+    }
     return out;
 }
 

@@ -21,8 +21,10 @@ struct EgoMotion {
 class EgoMotionEstimator {
 public:
     explicit EgoMotionEstimator(const Params& params) : params_(params) {}
-    // Empty with `failure` set when there are too few matches or no usable homography.
-    std::optional<EgoMotion> estimate(const FeatureMatches& matches, std::string& failure) const;
+    // Empty with `failure` set when there are too few matches, too few inliers (fewer than
+    // min_matches after pruning), no homography, a degenerate one, or one that moves a
+    // corner of the `frame` by more than homography_max_shift of its diagonal.
+    std::optional<EgoMotion> estimate(const FeatureMatches& matches, cv::Size frame, std::string& failure) const;
 
 private:
     const Params& params_;

@@ -16,8 +16,17 @@ void FeatureTracker::reset() {
 }
 
 std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) const {
+    // Low-texture frames (grass, sky) give few corners at the starting threshold: halve
+    // it until there are max_features / 2 corners or the floor is reached.
     std::vector<cv::KeyPoint> keypoints;
-    cv::FAST(grey, keypoints, params_.fast_threshold, true);
+    int threshold = params_.fast_threshold;
+    while (true) {
+        keypoints.clear();
+        cv::FAST(grey, keypoints, threshold, true);
+        if (2 * static_cast<int>(keypoints.size()) >= params_.max_features || threshold <= params_.fast_min_threshold)
+            break;
+        threshold = std::max(params_.fast_min_threshold, threshold / 2);
+    }
     // Strongest first; ties broken by position, a total order, so selecting the best
     // max_features and sorting only those gives the same list as sorting everything.
     const auto stronger = [](const cv::KeyPoint& a, const cv::KeyPoint& b) {

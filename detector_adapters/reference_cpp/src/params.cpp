@@ -118,6 +118,7 @@ void require(bool condition, const string& origin, const string& key, const stri
 void Params::validate(const string& where) const {
     require_one_of(where, "dbscan_normalise", dbscan_normalise, {"image", "minmax"});
     require_one_of(where, "dbscan_metric", dbscan_metric, {"l2", "l1"});
+    require_one_of(where, "box_size_test", box_size_test, {"area", "sides"});
     require_one_of(where, "kalman_model", kalman_model, {"acceleration", "velocity"});
     require_one_of(where, "kalman_anchor", kalman_anchor, {"centre", "top_left"});
     require_one_of(where, "assign_to", assign_to, {"prediction", "last_box"});
@@ -125,12 +126,15 @@ void Params::validate(const string& where) const {
     require_one_of(where, "spectrum", spectrum, {"power", "magnitude"});
     require_one_of(where, "significance_test", significance_test, {"fisher", "exp_approx"});
     require(max_features >= 4, where, "max_features", "must be >= 4");
+    require(fast_min_threshold >= 1 && fast_min_threshold <= fast_threshold, where, "fast_min_threshold",
+            "must be in [1, fast_threshold]");
     require(min_matches >= 4, where, "min_matches", "must be >= 4 (a homography needs 4 matches)");
     require(lk_window >= 3, where, "lk_window", "must be >= 3");
     require(lk_levels >= 0, where, "lk_levels", "must be >= 0");
     require(motion_lowpass_frames >= 1, where, "motion_lowpass_frames", "must be >= 1");
     require(motion_blur_ksize >= 0, where, "motion_blur_ksize", "must be >= 0");
     require(motion_cap >= 0 && motion_cap <= 255, where, "motion_cap", "must be in [0, 255]");
+    require(homography_max_shift > 0, where, "homography_max_shift", "must be > 0");
     require(dbscan_eps > 0, where, "dbscan_eps", "must be > 0");
     require(dbscan_min_points >= 1, where, "dbscan_min_points", "must be >= 1");
     require(track_timeout_frames >= 0, where, "track_timeout_frames", "must be >= 0");

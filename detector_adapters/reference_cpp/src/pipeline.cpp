@@ -81,7 +81,7 @@ FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
     }
 
     std::string failure;
-    const std::optional<EgoMotion> motion = ego_motion_.estimate(matches, failure);
+    const std::optional<EgoMotion> motion = ego_motion_.estimate(matches, grey.size(), failure);
     out.times.homography = clock.lap();
     if (!motion) {
         // The chain of camera motions is broken: tracks and histories cannot be carried over.

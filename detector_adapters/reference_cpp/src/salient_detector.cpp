@@ -32,9 +32,13 @@ std::vector<cv::Point2d> SalientDetector::normalised(const std::vector<cv::Point
 }
 
 bool SalientDetector::keep(const Box& b, double mean_motion) const {
-    return b.width() >= params_.box_min_w && b.height() >= params_.box_min_h &&
-           b.width() <= params_.box_max_w && b.height() <= params_.box_max_h &&
-           mean_motion >= params_.box_min_mean_motion;
+    if (mean_motion < params_.box_min_mean_motion) return false;
+    if (params_.box_size_test == "sides")
+        return b.width() >= params_.box_min_w && b.height() >= params_.box_min_h &&
+               b.width() <= params_.box_max_w && b.height() <= params_.box_max_h;
+    const double area = b.width() * b.height();
+    return area >= static_cast<double>(params_.box_min_w) * params_.box_min_h &&
+           area <= static_cast<double>(params_.box_max_w) * params_.box_max_h;
 }
 
 std::vector<Observation> SalientDetector::detect(const FeatureMatches& matches, const EgoMotion& motion,

@@ -207,7 +207,7 @@ void test_homography_chain() {
         m.prev.emplace_back(prev);
     }
     std::string failure;
-    const auto est = estimator.estimate(m, failure);
+    const auto est = estimator.estimate(m, cv::Size(640, 480), failure);
     check(est.has_value(), "homography estimated");
     double worst = 0;
     for (double x = 0; x <= 640; x += 64)
@@ -219,10 +219,20 @@ void test_homography_chain() {
     for (auto v : est->inlier) inliers += v != 0;
     check(inliers >= 180 && inliers <= 215, "inlier count near 210 (" + std::to_string(inliers) + ")");
 
+    // A consistent but implausible motion (the whole frame shifted by 300 px) is a failure.
+    FeatureMatches jump;
+    for (const auto& c : m.cur) {
+        jump.cur.push_back(c);
+        jump.prev.emplace_back(c.x + 300.0f, c.y);
+    }
+    check(!estimator.estimate(jump, cv::Size(640, 480), failure).has_value() &&
+              failure.find("moves a frame corner by more than 0.25 of the diagonal") != std::string::npos,
+          "implausible homography fails with a reason");
+
     FeatureMatches few;
     few.cur.assign(m.cur.begin(), m.cur.begin() + 9);
     few.prev.assign(m.prev.begin(), m.prev.begin() + 9);
-    check(!estimator.estimate(few, failure).has_value() && failure.find("9 feature matches") != std::string::npos,
+    check(!estimator.estimate(few, cv::Size(640, 480), failure).has_value() && failure.find("9 feature matches") != std::string::npos,
           "too few matches fail with a reason");
 }
 
