@@ -24,7 +24,6 @@ from generator.world import world_ground_truth
 
 FORMAT = "wavebench-clip/1"
 EXR_CHANNELS = {"depth": "Depth.V", "instance_id": "IndexOB.V"}
-BLENDER_VERSION = "5.0.1"
 
 
 def frame_name(index: int) -> str:
@@ -78,10 +77,11 @@ def assemble_annotations(partial: Path, spec: dict) -> dict:
         frames.append(record)
         prev = pose
     meta_file = partial / "gt" / "persons_meta.json"
+    engine = json.loads((partial / "gt" / "engine.json").read_text())
     return {
         "format": FORMAT, "clip_id": spec["clip_id"], "seed": spec["seed"], "fps": spec["camera"]["fps"],
         "width": width, "height": height, "num_frames": end - first, "first_timeline_frame": first,
-        "generator_version": __version__, "blender_version": BLENDER_VERSION,
+        "generator_version": __version__, "blender_version": engine["blender_version"],
         "conditions": flight_conditions(spec),
         "world": world_ground_truth(spec),
         "exr_layers": dict(EXR_CHANNELS),

@@ -87,9 +87,9 @@ def grass(rng: np.random.Generator, kind: str, texel_m: float, detail: float, co
 
 def leaves(rng: np.random.Generator, size: int = 512) -> np.ndarray:
     """Tree foliage: dark gaps and sunlit leaf clusters (many corners, like real crowns)."""
-    clusters = periodic_noise(rng, size, 3.0)
-    fine = periodic_noise(rng, size, 1.0)
-    value = np.clip(0.5 + 0.35 * clusters + 0.15 * fine, 0, 1)
+    clusters = periodic_noise(rng, size, 6.0)
+    fine = periodic_noise(rng, size, 2.0)
+    value = np.clip(0.5 + 0.3 * clusters + 0.12 * fine, 0, 1)
     dark, light = np.array([0.01, 0.03, 0.008], np.float32), np.array([0.09, 0.16, 0.035], np.float32)
     return dark + value[..., None] * (light - dark)
 

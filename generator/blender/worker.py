@@ -131,6 +131,8 @@ def render_clip(partial: Path) -> None:
     if not todo:
         return
     stage = build_stage(spec, partial)
+    write_atomic(partial / "gt" / "engine.json",
+                 lambda p: p.write_text(json.dumps({"blender_version": bpy.app.version_string})))
     shm = Path("/dev/shm")
     with tempfile.TemporaryDirectory(prefix="wavebench-render-", dir=shm if shm.is_dir() else None) as scratch:
         renderer = Renderer(spec, stage.scene, Path(scratch))
