@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <vector>
@@ -67,7 +68,12 @@ std::unique_ptr<FrameSource> open_frames_dir(const std::string& dir) {
 std::unique_ptr<FrameSource> open_video(const std::string& path) {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) throw InputError(path + ": no such video file");
-    cv::VideoCapture capture(path);
+    // FFmpeg first (no GStreamer probing), then whatever backend will take it; backends'
+    // own complaints are silenced, the error below says what failed.
+    const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    cv::VideoCapture capture(path, cv::CAP_FFMPEG);
+    if (!capture.isOpened()) capture.open(path, cv::CAP_ANY);
+    cv::utils::logging::setLogLevel(level);
     if (!capture.isOpened()) throw InputError(path + ": cannot open video (unreadable or unsupported)");
     cv::Mat first;
     if (!capture.read(first) || first.empty()) throw InputError(path + ": video has zero readable frames");

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <opencv2/core.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <string>
 #include <vector>
 
@@ -132,6 +133,8 @@ int run(const Options& o, const refdet::Params& params) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // OpenCV's own warnings (e.g. GStreamer probing a non-video) would bury our message.
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
     try {
         refdet::Params params;
         const Options options = parse_arguments(argc, argv, params);
