@@ -40,6 +40,7 @@ class Track(NamedTuple):
 class Detections:
     frames: list  # per frame: tuple[Track, ...]
     total_ms: list  # per frame: adapter-reported timings_ms.total, or None
+    stage_ms: dict = field(default_factory=dict)  # stage -> [sum of ms, frames reporting it]
     warnings: dict = field(default_factory=dict)
     lines: int = 0
 
@@ -95,6 +96,18 @@ def _track(raw, number: int, index: int, dropped: dict) -> Track | None:
     return Track((x0, y0, x1, y1), periodic, stationary, raw.get("id"), score if _is_number(score) else None)
 
 
+def _add_timings(out: Detections, frame: int, timings: dict) -> None:
+    """Per-stage milliseconds of one frame; values that are not finite numbers are ignored."""
+    for stage, ms in timings.items():
+        if _is_number(ms) and math.isfinite(ms):
+            if stage == "total":
+                out.total_ms[frame] = float(ms)
+            else:
+                entry = out.stage_ms.setdefault(stage, [0.0, 0])
+                entry[0] += ms
+                entry[1] += 1
+
+
 def parse_lines(lines, num_frames: int) -> Detections:
     """Parse protocol lines (strings) for a clip of `num_frames` frames."""
     out = Detections(frames=[()] * num_frames, total_ms=[None] * num_frames)
@@ -139,8 +152,8 @@ def parse_lines(lines, num_frames: int) -> Detections:
             out.warn(kind, count)
         out.frames[frame] = tuple(tracks)
         timings = record.get("timings_ms")
-        if isinstance(timings, dict) and _is_number(timings.get("total")) and math.isfinite(timings["total"]):
-            out.total_ms[frame] = float(timings["total"])
+        if type(timings) is dict:
+            _add_timings(out, frame, timings)
     missing = seen.count(False)
     if missing:
         out.warn("missing_frames", missing)

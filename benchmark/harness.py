@@ -40,9 +40,11 @@ def hash_of_clips(clip_dirs: list[Path]) -> str:
 
 def _runtime(truth: ClipTruth, record: RunRecord) -> dict:
     reported = [ms for ms in (record.detections.total_ms if record.detections else []) if ms is not None]
+    stages = record.detections.stage_ms if record.detections else {}
     return {
         "wall_s": round(record.wall_s, 4),
         "ms_total_reported": round(sum(reported), 3), "frames_reported": len(reported),
+        "stages_ms": {stage: [round(total, 3), count] for stage, (total, count) in sorted(stages.items())},
     }
 
 

@@ -62,7 +62,18 @@ def summarize(results: list[dict]) -> dict:
         "precision": _ratio(tp, tp + fp), "recall": _ratio(tp, tp + fn),
         "ms_per_frame": _ratio(sum(r["runtime"]["ms_total_reported"] for r in ok), reported_frames),
         "wall_ms_per_frame": _ratio(1000.0 * sum(r["runtime"]["wall_s"] for r in ok), ok_frames),
+        "stage_ms_per_frame": _stage_means(ok),
     }
+
+
+def _stage_means(results: list[dict]) -> dict:
+    """Mean ms per frame of every stage the adapter reports (the rows of the paper's Table V)."""
+    sums: dict = defaultdict(lambda: [0.0, 0])
+    for r in results:
+        for stage, (total, count) in (r["runtime"].get("stages_ms") or {}).items():
+            sums[stage][0] += total
+            sums[stage][1] += count
+    return {stage: total / count for stage, (total, count) in sums.items() if count}
 
 
 def condition_value(value) -> str:

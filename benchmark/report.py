@@ -105,6 +105,17 @@ def _table(rows: list[dict], columns, metrics_of) -> str:
     return f"<table>{head}{''.join(body)}</table>"
 
 
+def stage_table(board: dict) -> str:
+    """Mean ms per frame per reported stage (the paper's Table V), for adapters that report stages."""
+    rows = [row for row in board["rows"] if row["metrics"].get("stage_ms_per_frame")]
+    if not rows:
+        return ""
+    stages = sorted({stage for row in rows for stage in row["metrics"]["stage_ms_per_frame"]})
+    columns = [(stage, lambda m, s=stage: "" if s not in m["stage_ms_per_frame"] else f"{m['stage_ms_per_frame'][s]:.2f}")
+               for stage in stages]
+    return "<h3>Per-stage time (ms per frame, as reported)</h3>" + _table(rows, columns, lambda row: row["metrics"])
+
+
 def page(board: dict, previews: list[str]) -> str:
     e = html.escape
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>wavebench: {e(board['suite'])}</title>",
@@ -123,6 +134,7 @@ def page(board: dict, previews: list[str]) -> str:
                  "trial success: Table IV; definitions in docs/metrics.md.</p>")
     for name, title, _ in PLOTS:
         parts.append(f"<h3>{e(title)}</h3><img class='plot' src='plots/{name}' alt='{e(title)}'>")
+    parts.append(stage_table(board))
     for key in CONDITION_KEYS:
         values = sorted({v for row in board["rows"] for v in row["breakdown"][key]}, key=lambda v: condition_order((v,)))
         for value in values:
