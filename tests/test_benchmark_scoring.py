@@ -278,3 +278,12 @@ def test_real_clip_with_partial_boxes_judges_only_labelled_frames(clips):
     truth = real_truth("wave_both", boxes="partial", persons=persons)
     s = score(truth, [line(t, OFF_BODY) if t < 10 else line(t, upper(clips["wave"], t)) for t in range(FRAMES)])
     assert (s["outcome"], s["false_alarms"], s["frame_tp"], s["frame_fp"]) == ("correct", 0, 10, 0)
+
+
+def test_reported_timings_per_stage_and_total():
+    lines = [line(0, timings_ms={"features": 1.5, "homography": 0.5, "total": 2.5}),
+             line(1, timings_ms={"features": 2.5, "total": "fast", "note": None}),
+             line(2)]
+    det = parse_lines(lines, 3)
+    assert det.total_ms == [2.5, None, None]
+    assert det.stage_ms == {"features": [4.0, 2], "homography": [0.5, 1]}
