@@ -150,6 +150,8 @@ def parse_lines(lines, num_frames: int) -> Detections:
         seen[frame] = True
         for kind, count in dropped.items():
             out.warn(kind, count)
+        if record.get("skipped"):
+            out.warn("skipped_frames")
         out.frames[frame] = tuple(tracks)
         timings = record.get("timings_ms")
         if type(timings) is dict:

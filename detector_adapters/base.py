@@ -53,12 +53,10 @@ def frame_paths(frames_dir: Path) -> list[Path]:
     return sorted(Path(frames_dir).glob("*.png"))
 
 
-def iter_frames(frames_dir: Path) -> Iterator[tuple[int, "np.ndarray"]]:
-    """(index, BGR image) for every frame; raises naming the file when one cannot be read."""
+def iter_frames(frames_dir: Path) -> Iterator[tuple[int, "np.ndarray | None"]]:
+    """(index, BGR image) for every frame; the image is None when the file cannot be decoded
+    (the adapter then writes a `skipped` line for it, docs/adapter-protocol.md)."""
     import cv2
 
     for index, path in enumerate(frame_paths(frames_dir)):
-        image = cv2.imread(str(path), cv2.IMREAD_COLOR)
-        if image is None:
-            raise OSError(f"{path}: cannot read image")
-        yield index, image
+        yield index, cv2.imread(str(path), cv2.IMREAD_COLOR)

@@ -44,17 +44,25 @@ def main(argv: list[str] | None = None) -> int:
         print(f"adapter '{args.name}' is not a Python frame adapter; the harness runs its own command",
               file=sys.stderr)
         return 2
-    adapter.prepare()
-    out = sys.stdout
+    try:
+        adapter.prepare()
+        write_records(adapter.detect_clip(args.frames, args.fps), sys.stdout)
+    except OSError as exc:  # an unreadable frame: a clear message and a non-zero exit
+        print(f"{args.name}: {exc}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def write_records(records, out) -> None:
+    """One JSON line per record, flushed; fills timings_ms.total when the adapter gave none."""
     started = time.perf_counter()
-    for record in adapter.detect_clip(args.frames, args.fps):
+    for record in records:
         now = time.perf_counter()
-        timings = record.setdefault("timings_ms", {})
-        timings.setdefault("total", round((now - started) * 1000.0, 3))
+        if "skipped" not in record:  # a skipped frame has no processing time to report
+            record.setdefault("timings_ms", {}).setdefault("total", round((now - started) * 1000.0, 3))
         out.write(json.dumps(record, separators=(",", ":")) + "\n")
         out.flush()
         started = time.perf_counter()
-    return 0
 
 
 if __name__ == "__main__":

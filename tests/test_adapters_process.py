@@ -252,3 +252,15 @@ def test_an_adapter_that_cannot_prepare_costs_its_own_clips_only(tmp_path, clip_
     assert len(failed) == 3 and all(r["status"] == "prepare_failed" for r in failed)
     assert "prepare failed: RuntimeError: cmake: no such compiler" in failed[0]["reason"]
     assert all(r["status"] == "ok" for r in results if r["adapter"] == "null")
+
+
+def test_a_corrupt_frame_is_skipped_and_counted_not_a_crash(tmp_path, clip_folder):
+    import shutil
+    from benchmark.runner import run_clip
+    clip = tmp_path / "wave-a"
+    shutil.copytree(clip_folder / "wave-a", clip)
+    (clip / "frames" / "000005.png").write_bytes(b"not a png")
+    record = run_clip(Registry().get("flow_periodic"), clip / "frames", FPS, 20)
+    assert record.ok and record.stdout_lines == 20
+    assert record.detections.warnings == {"skipped_frames": 1}
+    assert record.detections.total_ms[5] is None and record.detections.total_ms[6] is not None

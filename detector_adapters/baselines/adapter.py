@@ -31,6 +31,9 @@ class BaselineAdapter(FrameAdapter):
         source = self.motion_source(fps)
         detector = None
         for index, frame in iter_frames(frames_dir):
+            if frame is None:
+                yield {"frame": index, "tracks": [], "skipped": "cannot decode the frame"}
+                continue
             clock = Stopwatch()
             if detector is None:
                 scale = working_scale(frame.shape[1], self.params)
