@@ -1,14 +1,14 @@
-# Sweep of the number of walking distractors (0 to 4) around the waving person (mini: one seed, 4 s clips).
+# Sweep of the number of walking distractors (0 to 4) around the waving person (mini: one seed, 8 s clips).
 # 640x480 at 30 fps: a drone hovering over a grass field with one
 # person waving at it). A seed redraws the person, the ground and the vegetation.
 name: sweep-distractors-mini
-description: "Sweep of the number of walking distractors (0 to 4) around the waving person, mini: one seed, 4 s clips"
+description: "Sweep of the number of walking distractors (0 to 4) around the waving person, mini: one seed, 8 s clips"
 preset: draft
 clips:
   - sweep:
       scene: bases/field-hover.yaml
       id: "sweep-distractors-walkers{walkers}-s{seed}"
-      overrides: {duration: 4.0}
+      overrides: {duration: 8.0}
       axes:
         walkers:
           key: actors

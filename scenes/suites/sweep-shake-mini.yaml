@@ -1,14 +1,14 @@
-# Sweep of shake amplitude (gimbal residual, rms degrees per axis) (mini: one seed, 4 s clips).
+# Sweep of shake amplitude (gimbal residual, rms degrees per axis) (mini: one seed, 8 s clips).
 # 640x480 at 30 fps: a drone hovering over a grass field with one
 # person waving at it). A seed redraws the person, the ground and the vegetation.
 name: sweep-shake-mini
-description: "Sweep of shake amplitude (gimbal residual, rms degrees per axis), mini: one seed, 4 s clips"
+description: "Sweep of shake amplitude (gimbal residual, rms degrees per axis), mini: one seed, 8 s clips"
 preset: draft
 clips:
   - sweep:
       scene: bases/field-hover.yaml
       id: "sweep-shake-gimbal{gimbal}-s{seed}"
-      overrides: {duration: 4.0, shake: {level: medium}}
+      overrides: {duration: 8.0, shake: {level: medium}}
       axes:
         gimbal: {key: shake.gimbal_deg, values: [0.0, 0.2, 0.8, 1.6]}
         seed: {key: seed, values: [1]}

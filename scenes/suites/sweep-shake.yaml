@@ -1,14 +1,14 @@
-# Sweep of shake amplitude (gimbal residual, rms degrees per axis) (full: five seeds, 8 s clips).
+# Sweep of shake amplitude (gimbal residual, rms degrees per axis) (full: five seeds, 12 s clips).
 # 640x480 at 30 fps: a drone hovering over a grass field with one
 # person waving at it). A seed redraws the person, the ground and the vegetation.
 name: sweep-shake
-description: "Sweep of shake amplitude (gimbal residual, rms degrees per axis), full: five seeds, 8 s clips"
+description: "Sweep of shake amplitude (gimbal residual, rms degrees per axis), full: five seeds, 12 s clips"
 preset: draft
 clips:
   - sweep:
       scene: bases/field-hover.yaml
       id: "sweep-shake-gimbal{gimbal}-s{seed}"
-      overrides: {duration: 8.0, shake: {level: medium}}
+      overrides: {duration: 12.0, shake: {level: medium}}
       axes:
         gimbal: {key: shake.gimbal_deg, values: [0.0, 0.1, 0.2, 0.4, 0.8, 1.6]}
         seed: {key: seed, values: [1, 2, 3, 4, 5]}

@@ -1,14 +1,14 @@
-# Sweep of wind in the trees and bushes (0 calm to 3 strong) (mini: one seed, 4 s clips).
+# Sweep of wind in the trees and bushes (0 calm to 3 strong) (mini: one seed, 8 s clips).
 # 640x480 at 30 fps: a drone hovering over a grass field with one
 # person waving at it). A seed redraws the person, the ground and the vegetation.
 name: sweep-wind-mini
-description: "Sweep of wind in the trees and bushes (0 calm to 3 strong), mini: one seed, 4 s clips"
+description: "Sweep of wind in the trees and bushes (0 calm to 3 strong), mini: one seed, 8 s clips"
 preset: draft
 clips:
   - sweep:
       scene: bases/field-hover.yaml
       id: "sweep-wind-wind{wind}-s{seed}"
-      overrides: {duration: 4.0, world: {trees: {count: 8, side: north, distance_m: 3.0}, bushes: {count: 6, side: north, distance_m: 1.5}}}
+      overrides: {duration: 8.0, world: {trees: {count: 8, side: north, distance_m: 3.0}, bushes: {count: 6, side: north, distance_m: 1.5}}}
       axes:
         wind: {key: world.wind.strength, values: [0.0, 1.0, 2.0, 3.0]}
         seed: {key: seed, values: [1]}
