@@ -100,8 +100,10 @@ def load_registration(path: str | Path) -> CommandAdapter:
 class Registry:
     """Every adapter the harness can run: entry points plus YAML registrations."""
 
-    def __init__(self, yaml_files=(), group: str = GROUP):
-        self._entry_points = {ep.name: ep for ep in importlib.metadata.entry_points(group=group)}
+    def __init__(self, yaml_files=(), group: str = GROUP, extra_entry_points=()):
+        """`extra_entry_points` (importlib.metadata.EntryPoint) join the installed ones."""
+        found = [*importlib.metadata.entry_points(group=group), *extra_entry_points]
+        self._entry_points = {ep.name: ep for ep in found}
         self._commands: dict[str, CommandAdapter] = {}
         for path in yaml_files:
             self.add_yaml(path)

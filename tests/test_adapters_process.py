@@ -152,15 +152,17 @@ def test_adversarial_adapter_is_scored_as_the_protocol_says(tmp_path, clip_folde
 
 
 def test_registry_lists_known_names_and_checks_the_base_class(tmp_path):
-    registry = Registry()
+    registry = Registry(extra_entry_points=[EntryPoint("not_an_adapter", "collections:OrderedDict", GROUP),
+                                            EntryPoint("missing", "no_such_module:Thing", GROUP),
+                                            EntryPoint("misnamed", "detector_adapters.null:NullAdapter", GROUP)])
     with pytest.raises(AdapterError) as info:
         registry.get("orcale")
     assert "unknown adapter 'orcale'" in str(info.value)
     assert "oracle" in str(info.value) and "mog2_periodic" in str(info.value)
-    registry._entry_points["not_an_adapter"] = EntryPoint("not_an_adapter", "collections:OrderedDict", GROUP)
     with pytest.raises(AdapterError, match="not a subclass of detector_adapters.base.Adapter"):
         registry.get("not_an_adapter")
-    registry._entry_points["missing"] = EntryPoint("missing", "no_such_module:Thing", GROUP)
+    with pytest.raises(AdapterError, match="calls itself 'null'"):
+        registry.get("misnamed")
     with pytest.raises(AdapterError, match="cannot be loaded: ModuleNotFoundError"):
         registry.get("missing")
     assert registry.get("oracle").uses_ground_truth and not registry.get("null").uses_ground_truth
@@ -203,8 +205,7 @@ def test_python_adapter_process_writes_one_line_per_frame(clip_folder):
 
 def test_demo_runs_every_shipped_adapter_and_leaves_out_one_that_cannot_load(capsys):
     from benchmark.commands.demo import shipped_adapters
-    registry = Registry()
-    registry._entry_points["broken"] = EntryPoint("broken", "no_such_module:Thing", GROUP)
+    registry = Registry(extra_entry_points=[EntryPoint("broken", "no_such_module:Thing", GROUP)])
     names = [adapter.name for adapter in shipped_adapters(registry)]
     assert {"oracle", "null", "mog2_periodic", "flow_periodic"} <= set(names) and "broken" not in names
     assert "left out: adapter 'broken'" in capsys.readouterr().err
