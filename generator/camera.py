@@ -91,5 +91,14 @@ def image_corner_rays(K: np.ndarray, R_wc: np.ndarray, t_wc: np.ndarray, width: 
     return camera_centre(R_wc, t_wc), rays
 
 
+def ground_sample_distance(spec: dict) -> float:
+    """Metres of ground per pixel at the image centre, at the flight's altitude and gimbal pitch."""
+    cam = spec["camera"]
+    width, height = cam["resolution"]
+    focal_px = intrinsics(width, height, cam["hfov_deg"])[0, 0]
+    distance = spec["flight"]["altitude_m"] / math.sin(math.radians(-cam["gimbal_pitch_deg"]))
+    return distance / focal_px
+
+
 def camera_record(K: np.ndarray, R_wc: np.ndarray, t_wc: np.ndarray) -> dict:
     return {"K": K.tolist(), "R_wc": R_wc.tolist(), "t_wc": t_wc.tolist()}

@@ -17,6 +17,7 @@ GRASS_COLOURS = {                        # linear albedo: base, bare soil
     "meadow": ([0.085, 0.155, 0.035], [0.13, 0.11, 0.07]),
     "dry_grass": ([0.19, 0.17, 0.07], [0.2, 0.14, 0.08]),
 }
+PREFILTER_PIXELS = 0.4                   # pre-filter sigma in image pixels at the view centre
 FEATURES_PER_M2 = 1.0                    # small strong features per square metre at detail = 1
 
 
@@ -59,8 +60,22 @@ def ground_size(texel_m: float) -> int:
     return size
 
 
+def prefilter(albedo: np.ndarray, sigma_texels: float) -> np.ndarray:
+    """Gaussian low-pass (periodic) of each channel: the camera's pixel integration, applied
+    once to the texture so that neither renderer aliases detail finer than a pixel."""
+    if sigma_texels <= 0:
+        return albedo
+    size = albedo.shape[0]
+    kernel = _blob_kernel_ft(size, sigma_texels).astype(np.float32)
+    out = np.empty_like(albedo)
+    for c in range(albedo.shape[2]):
+        out[..., c] = fft.irfft2(fft.rfft2(albedo[..., c]) * kernel, s=(size, size))
+    return np.clip(out, 0.0, 1.0)
+
+
 def grass(rng: np.random.Generator, kind: str, texel_m: float, detail: float, contrast: float,
-          size: int) -> np.ndarray:
+          size: int, pixel_m: float = 0.0) -> np.ndarray:
+    """Lawn albedo; `pixel_m` (metres of ground per image pixel) sets the pre-filter."""
     base, soil = (np.array(c, np.float32) for c in GRASS_COLOURS[kind])
     m = 1.0 / texel_m                                      # texels per metre
     patches = periodic_noise(rng, size, 1.5 * m, slope=0.5)  # metre-scale lush/dry patches
@@ -82,7 +97,7 @@ def grass(rng: np.random.Generator, kind: str, texel_m: float, detail: float, co
     for share, radius_m, colour, strength in features:
         mask = blobs(rng, size, int(share * n), max(radius_m * m, 0.5)) * strength
         albedo += mask[..., None] * (np.array(colour, np.float32) - albedo)
-    return np.clip(albedo, 0.0, 1.0)
+    return prefilter(np.clip(albedo, 0.0, 1.0), PREFILTER_PIXELS * pixel_m / texel_m)
 
 
 def leaves(rng: np.random.Generator, size: int = 512) -> np.ndarray:

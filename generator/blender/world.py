@@ -14,6 +14,7 @@ from mathutils import Matrix
 from generator import texture, world as world_model
 from generator.world import ID_BUSHES, ID_GROUND, ID_PATHS, ID_ROCKS, ID_TREES
 from generator.blender import materials, meshes
+from generator.camera import ground_sample_distance
 from generator.seeding import rng_for
 
 BARK, ROCK, DIRT = [0.1, 0.075, 0.05], [0.28, 0.27, 0.25], [0.22, 0.17, 0.11]
@@ -51,7 +52,7 @@ def _ground_and_clutter(spec: dict, collection, material) -> None:
     ground_cfg = w["ground"]
     size = texture.ground_size(ground_cfg["texel_m"])
     albedo = texture.grass(rng_for(seed, "ground"), ground_cfg["kind"], ground_cfg["texel_m"],
-                           ground_cfg["detail"], ground_cfg["contrast"], size)
+                           ground_cfg["detail"], ground_cfg["contrast"], size, ground_sample_distance(spec))
     ground = meshes.mesh_object("ground", meshes.ground(w["extent_m"], ground_cfg["texel_m"], size),
                                 material("grass", albedo), collection)
     ground.pass_index = ID_GROUND
