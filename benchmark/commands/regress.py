@@ -20,8 +20,7 @@ from .run import add_source_arguments, resolve_source
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    add_source_arguments(parser)
-    parser.set_defaults(results=Path("out") / "regress")
+    add_source_arguments(parser, results_default=Path("out") / "regress")
     parser.add_argument("--baseline", required=True, type=Path, help="a stored leaderboard.json")
     parser.add_argument("--no-run", action="store_true",
                         help="compare the existing <results>/<suite>/leaderboard.json instead of running")

@@ -14,14 +14,14 @@ from ..truth import ClipError, find_clips, load_clip
 DEFAULT_RESULTS = Path("results")
 
 
-def add_source_arguments(parser: argparse.ArgumentParser) -> None:
+def add_source_arguments(parser: argparse.ArgumentParser, results_default: Path = DEFAULT_RESULTS) -> None:
     """--suite / --clips and where results go (shared by run, leaderboard, regress)."""
     source = parser.add_mutually_exclusive_group(required=True)
     source.add_argument("--suite", help="suite name (scenes/suites/NAME.yaml) or path; rendered via the cache")
     source.add_argument("--clips", type=Path, help="a folder of clip folders (docs/dataset-format.md)")
     parser.add_argument("--name", help="suite name for --clips (default: the folder's name)")
-    parser.add_argument("--results", type=Path, default=DEFAULT_RESULTS,
-                        help="parent folder of results/<suite>/ (default: results)")
+    parser.add_argument("--results", type=Path, default=results_default,
+                        help=f"parent folder of <suite>/ (default: {results_default})")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -35,6 +35,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--jobs", type=int, default=1, help="clips run at the same time (default 1)")
     parser.add_argument("--executor", default="local", help="render executor for --suite (default local)")
     parser.add_argument("--workers", type=int, default=1, help="render workers for --suite (default 1)")
+    parser.add_argument("--ray-address", help="Ray cluster address for --executor ray")
     parser.add_argument("--previews", type=int, default=DEFAULT_MAX_PREVIEWS, help="clips with a preview image")
 
 
@@ -56,7 +57,8 @@ def resolve_source(args, render: bool = True) -> tuple[list[Path], SuiteInfo]:
     suite = suites.load_suite(args.suite)
     if not render:
         return [], SuiteInfo(suite.name, suite.hash)
-    clips = ensure_rendered(suite, executor=getattr(args, "executor", "local"), workers=getattr(args, "workers", 1))
+    clips = ensure_rendered(suite, executor=getattr(args, "executor", "local"), workers=getattr(args, "workers", 1),
+                            ray_address=getattr(args, "ray_address", None))
     return [Path(c) for c in clips], SuiteInfo(suite.name, suite.hash)
 
 
