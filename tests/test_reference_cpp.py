@@ -18,9 +18,9 @@ from detector_adapters.reference_cpp_adapter import (
     ReferenceCppPaper, build)
 
 FPS = 25.0
-WAVE = ClipSpec(width=320, height=240, fps=FPS, seconds=6.0, scenario="wave", wave_hz=1.0, seed=1)
-WALK = ClipSpec(width=320, height=240, fps=FPS, seconds=6.0, scenario="wave_translate", wave_hz=1.0, seed=2)
-STILL = ClipSpec(width=320, height=240, fps=FPS, seconds=6.0, scenario="static", seed=3)
+WAVE = ClipSpec(width=256, height=192, fps=FPS, seconds=6.0, scenario="wave", wave_hz=1.0, seed=1)
+WALK = ClipSpec(width=256, height=192, fps=FPS, seconds=6.0, scenario="wave_translate", wave_hz=1.0, seed=2)
+STILL = ClipSpec(width=256, height=192, fps=FPS, seconds=6.0, scenario="static", seed=3)
 WINDOW = int(4 * FPS)  # N = 4 x fps: decisions start at frame N
 
 
