@@ -75,7 +75,7 @@ def alive(pid):
 def test_killed_garbage_and_hanging_adapters_cost_their_clips_only(tmp_path, clip_folder, capsys):
     killed = script_adapter(tmp_path, "killed", KILLED)
     garbage = script_adapter(tmp_path, "garbage", GARBAGE)
-    hangs = script_adapter(tmp_path, "hangs", HANGS, timeout_s=1.5)
+    hangs = script_adapter(tmp_path, "hangs", HANGS, timeout_s=3)
     started = time.monotonic()
     code = wavebench(["run", "--clips", str(clip_folder), "--results", str(tmp_path / "results"),
                       "--adapters", f"oracle,{killed},{garbage},{hangs},null", "--jobs", "3"])
@@ -90,7 +90,7 @@ def test_killed_garbage_and_hanging_adapters_cost_their_clips_only(tmp_path, cli
         assert results[("garbage", clip)]["status"] == "malformed"
         assert "stdout line 2: not valid JSON" in results[("garbage", clip)]["reason"]
         assert results[("hangs", clip)]["status"] == "timeout"
-        assert "no exit after 1.5 s" in results[("hangs", clip)]["reason"]
+        assert "no exit after 3 s" in results[("hangs", clip)]["reason"]
         for name in ("killed", "garbage", "hangs"):
             assert results[(name, clip)]["score"]["outcome"] == "error"
         assert results[("oracle", clip)]["status"] == results[("null", clip)]["status"] == "ok"
