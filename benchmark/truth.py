@@ -201,5 +201,6 @@ def find_clips(folder: str | Path) -> list[Path]:
     clips = sorted(p for p in folder.iterdir() if p.is_dir() and (p / "annotations.json").exists()
                    and not p.name.endswith(".partial"))
     if not clips:
-        raise ClipError(f"{folder}: holds no clip folders (folders with annotations.json)")
+        hint = "; it is a clip folder itself: give its parent" if (folder / "annotations.json").exists() else ""
+        raise ClipError(f"{folder}: holds no clip folders (folders with annotations.json){hint}")
     return clips
