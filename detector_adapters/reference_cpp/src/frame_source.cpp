@@ -42,7 +42,7 @@ public:
     double stored_fps() const override { return capture_.get(cv::CAP_PROP_FPS); }
 
 private:
-    mutable cv::VideoCapture capture_;
+    cv::VideoCapture capture_;
     cv::Mat pending_;
     int index_ = 0;
 };
