@@ -27,7 +27,8 @@ def add_source_arguments(parser: argparse.ArgumentParser, results_default: Path 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     add_source_arguments(parser)
     parser.add_argument("--adapters", required=True,
-                        help="comma-separated adapter names, or YAML registration files (docs/adapters.md)")
+                        help="comma-separated adapter names or YAML registration files (docs/adapters.md); "
+                             "'all': every registered adapter")
     parser.add_argument("--register", action="append", default=[], type=Path, metavar="YAML",
                         help="register an external adapter from a YAML file (repeatable)")
     parser.add_argument("--timeout", type=float, help="per-clip timeout in seconds (default: the adapter's, "
@@ -67,6 +68,8 @@ def adapters_from(args):
     tokens = [t.strip() for t in args.adapters.split(",") if t.strip()]
     if not tokens:
         raise AdapterError("--adapters: give at least one adapter name")
+    if tokens == ["all"]:
+        tokens = registry.names()
     return registry.resolve(tokens)
 
 
