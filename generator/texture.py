@@ -17,6 +17,7 @@ GRASS_COLOURS = {                        # linear albedo: base, bare soil
     "meadow": ([0.085, 0.155, 0.035], [0.13, 0.11, 0.07]),
     "dry_grass": ([0.19, 0.17, 0.07], [0.2, 0.14, 0.08]),
 }
+LEAF_TILE_M = 5.0                        # foliage texture tile on the crowns (~1 cm per texel)
 PREFILTER_PIXELS = 0.4                   # pre-filter sigma in image pixels at the view centre
 FEATURES_PER_M2 = 1.0                    # small strong features per square metre at detail = 1
 
@@ -100,13 +101,15 @@ def grass(rng: np.random.Generator, kind: str, texel_m: float, detail: float, co
     return prefilter(np.clip(albedo, 0.0, 1.0), PREFILTER_PIXELS * pixel_m / texel_m)
 
 
-def leaves(rng: np.random.Generator, size: int = 512) -> np.ndarray:
-    """Tree foliage: dark gaps and sunlit leaf clusters (many corners, like real crowns)."""
+def leaves(rng: np.random.Generator, pixel_m: float, size: int = 512) -> np.ndarray:
+    """Tree foliage: dark gaps and leaf clusters (many corners, like real crowns), one tile
+    covering LEAF_TILE_M, pre-filtered like the ground for `pixel_m` metres per pixel."""
     clusters = periodic_noise(rng, size, 6.0)
     fine = periodic_noise(rng, size, 2.0)
     value = np.clip(0.5 + 0.3 * clusters + 0.12 * fine, 0, 1)
     dark, light = np.array([0.01, 0.03, 0.008], np.float32), np.array([0.09, 0.16, 0.035], np.float32)
-    return dark + value[..., None] * (light - dark)
+    albedo = dark + value[..., None] * (light - dark)
+    return prefilter(albedo, PREFILTER_PIXELS * pixel_m / (LEAF_TILE_M / size))
 
 
 def flat_noise(rng: np.random.Generator, colour: list, variation: float, scale_px: float,

@@ -83,8 +83,10 @@ def rock(size: float, rng: np.random.Generator) -> bmesh.types.BMesh:
     return bm
 
 
-def crown(height: float, radius: float, rng: np.random.Generator, bush: bool) -> bmesh.types.BMesh:
-    """Foliage: a cluster of rough spheres; trees on top of a trunk, bushes on the ground."""
+def crown(height: float, radius: float, rng: np.random.Generator, bush: bool, tile_m: float) -> bmesh.types.BMesh:
+    """Foliage: a cluster of rough spheres; trees on top of a trunk, bushes on the ground.
+    UVs project the texture straight down (one tile per `tile_m`): the camera sees crowns
+    from above, where this mapping has no seam and no pole."""
     bm = bmesh.new()
     blobs = 4 if bush else 6
     centre_z = radius * 0.6 if bush else height - radius
@@ -93,7 +95,7 @@ def crown(height: float, radius: float, rng: np.random.Generator, bush: bool) ->
         r = radius * rng.uniform(0.55, 0.8)
         z = max(centre_z + offset[2], r * 0.5)
         _displaced_sphere(bm, rng, (offset[0], offset[1], z), r, 3, 0.12)
-    set_uvs(bm, _sphere_uv)
+    set_uvs(bm, lambda co: ((co.x + 0.3 * co.z) / tile_m, (co.y + 0.3 * co.z) / tile_m))
     return bm
 
 

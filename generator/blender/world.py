@@ -75,7 +75,7 @@ def _vegetation(spec: dict, collection, material, built: BuiltWorld) -> None:
     """Trees (trunk and crown) and bushes, each under an empty at its base that sways."""
     w = spec["world"]
     textures = rng_for(spec["seed"], "vegetation-textures")
-    leaves = material("leaves", texture.leaves(textures))
+    leaves = material("leaves", texture.leaves(textures, ground_sample_distance(spec)))
     bark = material("bark", texture.flat_noise(textures, BARK, 0.4, 3.0, 128))
     wind_direction = math.radians(w["wind"]["direction_deg"])
     axis = (-math.sin(wind_direction), math.cos(wind_direction), 0.0)   # z x wind: tilts the top downwind
@@ -85,7 +85,8 @@ def _vegetation(spec: dict, collection, material, built: BuiltWorld) -> None:
             collection.objects.link(root)
             shape_rng = np.random.default_rng(item["shape_seed"])
             foliage = meshes.mesh_object(f"{kind}-{i}-crown", meshes.crown(item["height_m"], item["radius_m"],
-                                                                           shape_rng, bush), leaves, collection)
+                                                                           shape_rng, bush, texture.LEAF_TILE_M),
+                                   leaves, collection)
             _attach(foliage, first_id + i, root)
             if not bush:
                 stem = meshes.mesh_object(f"{kind}-{i}-trunk", meshes.trunk(item["height_m"] - item["radius_m"],
