@@ -31,14 +31,15 @@ def _smooth(values: np.ndarray, width: int) -> np.ndarray:
 
 
 def leg_starts(truth) -> list[int]:
-    """First frame of every leg: explicit in annotations["flight"]["legs"], else from the camera path.
+    """First frame of every leg: as the clip states it (per-frame `flight.leg`, docs/dataset-format.md),
+    else from the camera path.
 
     From the camera path: camera centres projected on the path's main horizontal axis,
     smoothed over 0.5 s; a new leg starts where the direction of travel reverses and holds
     for at least MIN_LEG_S, at the first frame of arrival at the turning point (the farthest
     point of the raw path near the turn), so a hover at a waypoint belongs to the next leg.
     """
-    if truth.legs:
+    if truth.legs is not None:
         return sorted(set([0, *truth.legs]))
     centres = truth.camera_centres
     if centres is None or len(centres) < 3 or np.isnan(centres).any():

@@ -59,7 +59,7 @@ class ClipTruth:
     blender_version: str
     frames: list  # per frame: tuple[Person, ...]
     camera_centres: np.ndarray | None = None  # (num_frames, 3) world-frame camera centres
-    legs: list | None = None  # explicit leg start frames from annotations["flight"]["legs"]
+    legs: list | None = None  # leg start frames the clip states (flight.legs, or per-frame flight.leg)
     actions: frozenset = field(default_factory=frozenset)
     # Real footage (docs/real-footage.md): which frames carry boxes ("all", "partial", "none");
     # for "partial", labelled[t] says whether frame t does; for "none", the clip-level gesture
@@ -153,6 +153,7 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
     rotations = np.full((num_frames, 3, 3), np.nan)
     translations = np.full((num_frames, 3), np.nan)
     actions = set()
+    frame_legs = [None] * num_frames  # per-frame flight.leg (docs/dataset-format.md), when written
     for position, frame in enumerate(ann["frames"]):
         index = frame.get("index", position)
         if not 0 <= index < num_frames:
@@ -160,11 +161,13 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
         persons = tuple(_person(p, width, height) for p in frame.get("persons") or [])
         actions.update(p.action for p in persons)
         frames[index] = persons
+        leg = (frame.get("flight") or {}).get("leg")
+        frame_legs[index] = leg if isinstance(leg, int) else None
         camera = frame.get("camera") or {}
         if "R_wc" in camera and "t_wc" in camera:
             rotations[index], translations[index] = camera["R_wc"], camera["t_wc"]
     centres = -np.einsum("nji,nj->ni", rotations, translations)  # C = -R_wc^T t_wc per frame
-    legs = (ann.get("flight") or {}).get("legs")
+    legs = _leg_starts_written(ann, frame_legs)
     labels = ann.get("labels") or {}
     if labels.get("clip_action"):
         actions.add(labels["clip_action"])
@@ -176,11 +179,22 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
         generator_version=str(ann.get("generator_version", "?")),
         blender_version=str(ann.get("blender_version", "?")),
         frames=frames, camera_centres=None if np.isnan(centres).all() else centres,
-        legs=[int(leg["start_frame"]) for leg in legs] if legs else None,
+        legs=legs,
         actions=frozenset(actions), box_labels=box_labels,
         labelled=[bool(persons) for persons in frames] if box_labels == "partial" else None,
         clip_gesture=_clip_gesture(labels, float(ann["fps"]), num_frames) if box_labels == "none" else None,
     )
+
+
+def _leg_starts_written(ann: dict, frame_legs: list) -> list | None:
+    """First frame of every leg as the clip states it: annotations["flight"]["legs"], else the
+    frames where the per-frame `flight.leg` changes; None when the clip says nothing."""
+    listed = (ann.get("flight") or {}).get("legs")
+    if listed:
+        return [int(leg["start_frame"]) for leg in listed]
+    if not frame_legs or any(leg is None for leg in frame_legs):
+        return None
+    return [0] + [t for t in range(1, len(frame_legs)) if frame_legs[t] != frame_legs[t - 1]]
 
 
 def _clip_gesture(labels: dict, fps: float, num_frames: int) -> tuple | None:

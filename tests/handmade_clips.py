@@ -78,8 +78,10 @@ class Figure:
 
 def write_clip(root: Path, clip_id: str, figures: list[Figure], *, num_frames: int = 30, fps: float = 15.0,
                size: tuple = (160, 120), conditions: dict | None = None, camera_x=None,
-               altitude_m: float = 12.0, seed: int = 0, flight_legs: list | None = None, pan: int = 0) -> Path:
-    """Write a complete clip folder `root/clip_id` and return it; `pan` pans the camera (px/frame)."""
+               altitude_m: float = 12.0, seed: int = 0, flight_legs: list | None = None, pan: int = 0,
+               frame_leg=None) -> Path:
+    """Write a complete clip folder `root/clip_id` and return it; `pan` pans the camera (px/frame);
+    `frame_leg(index)` writes the per-frame `flight.leg`."""
     width, height = size
     for figure in figures:
         figure.pan = pan
@@ -103,6 +105,8 @@ def write_clip(root: Path, clip_id: str, figures: list[Figure], *, num_frames: i
             "H_to_prev": None if index == 0 else [[1.0, 0, float(pan)], [0, 1.0, 0], [0, 0, 1.0]],
             "persons": [figure.truth(index, fps) for figure in figures],
         })
+        if frame_leg is not None:  # per-frame flight state, as the generator writes it
+            frames[-1]["flight"] = {"position_m": centre.tolist(), "leg": frame_leg(index), "hovering": False}
     annotations = {
         "format": "wavebench-clip/1", "clip_id": clip_id, "seed": seed, "fps": fps,
         "width": width, "height": height, "num_frames": num_frames,

@@ -222,6 +222,14 @@ def test_a_hover_at_the_waypoint_belongs_to_the_next_leg(tmp_path):
     assert (trial["gesture_leg"], trial["tries"], trial["outcome"]) == (2, 1, "success")
 
 
+def test_the_clips_own_flight_legs_win_over_the_camera_path(tmp_path):
+    def with_hover(t):  # A -> B in 3 s, hover 1 s at B, back to A in 3 s
+        return 10.0 * min(t, 3.0) / 3.0 - 10.0 * max(0.0, min(t - 4.0, 3.0)) / 3.0
+    truth = load_clip(write_clip(tmp_path, "legs", [Figure(1, "wave_both", 80, 90, active_from=60)], num_frames=105,
+                                 fps=FPS, camera_x=with_hover, frame_leg=lambda i: 0 if i < 60 else 1))
+    assert leg_starts(truth) == [0, 60]  # the generator counts the hover at B in the first leg
+
+
 def test_trial_without_subject_and_explicit_legs(tmp_path):
     truth = trial_clip(tmp_path, "empty", [Figure(2, "walk", 10, 60, vx=0.5)])
     assert score(truth, [line(t) for t in range(120)])["trial"]["outcome"] == "success"
