@@ -95,3 +95,21 @@ def test_walker_keeps_speed_and_stays_in_the_world():
     assert np.all(np.abs(pos) <= 20.0)
     steps = np.linalg.norm(np.diff(pos, axis=0), axis=1) / 0.1
     assert np.median(steps) == pytest.approx(4.0, rel=1e-6)
+
+
+def test_silhouette_counts_pixel_centres_like_a_brute_force_test():
+    from generator.humans.truth import silhouette_pixels
+    rng = np.random.default_rng(1)
+    centres = rng.uniform(5, 60, (600, 1, 2))
+    uv = (centres + rng.uniform(-4.0, 4.0, (600, 3, 2))).reshape(-1, 2)
+    tris = np.arange(len(uv)).reshape(-1, 3)
+    ys, xs = np.mgrid[0:70, 0:70] + 0.5
+    pts = np.stack([xs.ravel(), ys.ravel()], axis=1)
+    hit = np.zeros(len(pts), bool)
+    for t in uv[tris]:
+        e = [(t[(i + 1) % 3, 0] - t[i, 0]) * (pts[:, 1] - t[i, 1])
+             - (t[(i + 1) % 3, 1] - t[i, 1]) * (pts[:, 0] - t[i, 0]) for i in range(3)]
+        hit |= ((e[0] >= 0) & (e[1] >= 0) & (e[2] >= 0)) | ((e[0] <= 0) & (e[1] <= 0) & (e[2] <= 0))
+    assert silhouette_pixels(uv, np.ones(len(uv)), tris, cull_back=False) == hit.sum() > 1000
+    square = np.array([[10.0, 10.0], [20.0, 10.0], [20.0, 20.0], [10.0, 20.0]])
+    assert silhouette_pixels(square, np.ones(4), np.array([[0, 1, 2], [0, 2, 3]]), cull_back=False) == 100

@@ -23,7 +23,7 @@ from generator.humans.truth import instance_pixels, person_truth
 
 UPPER_BONES = ("spine_02", "spine_03", "neck_01", "head", "clavicle", "upperarm", "lowerarm", "hand",
                "thumb", "index", "middle", "ring", "pinky")
-DECIMATE_RATIO = 0.15
+DECIMATE_RATIO = 0.10
 HAND_POINT_BONES = {"left": ("hand_l", "middle_01_l"), "right": ("hand_r", "middle_01_r")}
 
 
@@ -182,7 +182,6 @@ class People:
         t = frame / self.fps
         for p in self.people:
             p.pose(t)
-        bpy.context.view_layer.update()
 
     def frame_ground_truth(self, frame: int, camera: dict, instance_ids: np.ndarray) -> list[dict]:
         depsgraph = bpy.context.evaluated_depsgraph_get()

@@ -62,38 +62,45 @@ def silhouette_pixels(uv: np.ndarray, z: np.ndarray, triangles: np.ndarray, cull
     keep = np.all(z[triangles] > MIN_DEPTH_M, axis=1)
     tri = uv[triangles]                                          # (T, 3, 2)
     if cull_back:
-        cross = _cross2(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0])
-        keep &= cross <= 0      # counter-clockwise in the world = clockwise with y down
+        keep &= _cross2(tri[:, 1] - tri[:, 0], tri[:, 2] - tri[:, 0]) <= 0
     tri = tri[keep]
     if len(tri) == 0:
         return 0
-    first = np.ceil(tri.min(axis=1) - 0.5).astype(np.int64)     # first pixel index with centre >= min
+    first = np.ceil(tri.min(axis=1) - 0.5).astype(np.int64)     # first pixel whose centre >= min
     last = np.floor(tri.max(axis=1) - 0.5).astype(np.int64)
-    span = np.maximum(last - first + 1, 0).max(axis=1)
-    covered = []
-    for k in np.unique(np.minimum(np.maximum(span, 1), 1 << 12)):
-        group = span == k if k < (1 << 12) else span >= k
-        covered.append(_centres_inside(tri[group], first[group], last[group], int(k)))
-    ids = np.concatenate(covered)
-    return int(len(np.unique(ids)))
+    origin = first.min(axis=0)
+    size = last.max(axis=0) - origin + 1
+    if size[0] * size[1] > 4e7:
+        raise ValueError("a person covers an implausible area; is the camera inside them?")
+    canvas = np.zeros((max(size[1], 1), max(size[0], 1)), dtype=bool)
+    span = (last - first + 1).max(axis=1)
+    span[np.any(last < first, axis=1)] = 0                       # no pixel centre inside
+    for k in np.unique(span[span > 0]):
+        group = span == k
+        _mark_centres(canvas, tri[group], first[group] - origin, last[group] - origin, int(k), origin)
+    return int(canvas.sum())
 
 
 def _cross2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
 
 
-def _centres_inside(tri: np.ndarray, first: np.ndarray, last: np.ndarray, k: int) -> np.ndarray:
-    """Linear ids (x + y * 2^20, offset to be non-negative) of pixel centres inside triangles
-    whose pixel box is at most k x k."""
+def _mark_centres(canvas, tri, first, last, k, origin):
+    """Set canvas pixels whose centres lie inside the triangles (either winding); `first` and
+    `last` are each triangle's pixel range relative to the canvas (whose pixel (0, 0) is image
+    pixel `origin`), at most k wide."""
+    if len(tri) == 0:
+        return
     off = np.stack(np.meshgrid(np.arange(k), np.arange(k), indexing="xy"), axis=-1).reshape(-1, 2)
-    pix = first[:, None, :] + off[None, :, :]                     # (T, k*k, 2)
-    valid = np.all(pix <= last[:, None, :], axis=2)
-    centre = pix + 0.5
-    e = [_cross2(tri[:, (i + 1) % 3][:, None] - tri[:, i][:, None], centre - tri[:, i][:, None])
-         for i in range(3)]
-    inside = valid & (((e[0] >= 0) & (e[1] >= 0) & (e[2] >= 0)) | ((e[0] <= 0) & (e[1] <= 0) & (e[2] <= 0)))
-    p = pix[inside] + (1 << 19)
-    return p[:, 0] + (p[:, 1] << 20)
+    pix = first[:, None, :] + off[None, :, :]                    # (T, k*k, 2), canvas coords
+    centre = pix + origin + 0.5
+    e0 = _cross2(tri[:, None, 1] - tri[:, None, 0], centre - tri[:, None, 0])
+    e1 = _cross2(tri[:, None, 2] - tri[:, None, 1], centre - tri[:, None, 1])
+    e2 = _cross2(tri[:, None, 0] - tri[:, None, 2], centre - tri[:, None, 2])
+    inside = np.all(pix <= last[:, None, :], axis=2) & (
+        ((e0 >= 0) & (e1 >= 0) & (e2 >= 0)) | ((e0 <= 0) & (e1 <= 0) & (e2 <= 0)))
+    hit = pix[inside]
+    canvas[hit[:, 1], hit[:, 0]] = True
 
 
 def person_truth(*, person_id: int, instance_id: int, state, vertices: np.ndarray,
