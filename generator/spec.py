@@ -329,13 +329,22 @@ def _resolve_actors(doc: SpecDocument, spec: dict) -> list:
     return humans_spec.resolve_actors(doc, ("actors",), scene, rng_for(spec["seed"], "actors"))
 
 
+def distractor_actions(actors: list) -> list[str]:
+    """Sorted actions of the people who never give the signal (wave_both): the distractors."""
+    actions = set()
+    for actor in actors:
+        performed = {segment["action"] for segment in actor.get("timeline", [])}
+        if "wave_both" not in performed:
+            actions |= performed
+    return sorted(actions)
+
+
 def flight_conditions(spec: dict) -> dict:
     """Per-clip conditions for breakdowns (annotations.json `conditions`)."""
-    actions = sorted({a.get("action") for a in spec.get("actors", []) if isinstance(a, dict) and a.get("action")})
     world_ = spec["world"]
     distractors = [*(["trees"] if world_["trees"]["count"] else []),
                    *(["bushes"] if world_["bushes"]["count"] else []),
-                   *[a for a in actions if a != "wave_both"]]
+                   *distractor_actions(spec.get("actors", []))]
     return {"altitude_m": spec["flight"]["altitude_m"], "light": spec["light"]["preset"],
             "shake": spec["shake"]["level"], "distractors": ",".join(distractors) or "none",
             "sun_elevation_deg": spec["light"]["sun_elevation_deg"],

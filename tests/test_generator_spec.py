@@ -188,3 +188,12 @@ def test_hover_and_waypoints():
     assert flight_state(route, leg1 + 1.0).position[:2] == (4.0, 0.0) and flight_state(route, leg1 + 1.0).hovering
     assert flight_state(route, leg1 + 2.0 + 1.55).position[:2] == pytest.approx((4.0, 1.5))
     assert flight_state(route, 1000.0).position[:2] == (4.0, 3.0)
+
+
+def test_conditions_name_the_distractors_not_the_signaller():
+    from generator.spec import flight_conditions
+    waver_among_walkers = resolve_scene(REPO / "scenes" / "people-wave-walkers-12m.yaml")
+    distractors = flight_conditions(waver_among_walkers)["distractors"].split(",")
+    assert {"walk", "run"} <= set(distractors) and "wave_both" not in distractors
+    digger_and_waver = resolve_scene(REPO / "scenes" / "people-dig-and-wave.yaml")
+    assert "dig" in flight_conditions(digger_and_waver)["distractors"].split(",")
