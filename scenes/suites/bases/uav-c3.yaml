@@ -1,6 +1,7 @@
 # UAV field trial, condition C3 of Table IV: Location 2, noon, overcast.
 # The drone flies 10 m legs A <-> B at a fixed altitude and heading, camera looking north
-# at the workspace with the vegetation in view (paper Sec. IV-B). Suites set the
+# at the workspace with the vegetation in view at the top of the image (paper Sec. IV-B:
+# "the vegetation be visible at all times"). Suites set the
 # altitude, the duration and the actors (subject and distractors).
 seed: 202
 duration: 27.5
@@ -10,8 +11,8 @@ flight: {mode: legs, a: [-5.0, -7.0], b: [5.0, -7.0], altitude_m: 12.0, heading_
 world:
   extent_m: [120, 120]
   ground: {kind: meadow}
-  trees: {count: 4, side: north, distance_m: 8.0}
-  bushes: {count: 8, side: north, distance_m: 5.5}
+  trees: {count: 4, side: north, distance_m: 4.5}
+  bushes: {count: 8, side: north, distance_m: 3.6}
   wind: {strength: 0.8}
 light: {preset: overcast, sun_elevation_deg: 72.0, sun_azimuth_deg: 180.0}
 shake: {level: low}
