@@ -137,7 +137,6 @@ class Progress:
         total_frames = sum(job.expected_frames or 0 for job in jobs) or None
         self.clips = tqdm(total=len(jobs), desc="clips", unit="clip", disable=not enabled, position=0)
         self.frames = tqdm(total=total_frames, desc="frames", unit="frame", disable=not enabled, position=1)
-        self.done_frames = 0
         self.counted: dict[str, int] = {}
 
     def poll(self) -> None:
