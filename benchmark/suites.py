@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
+from generator import source_version
 from generator.spec_errors import SpecDocument, SpecError, load_yaml
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
@@ -133,7 +134,7 @@ def suite_hash(clips: list[SuiteClip], preset: str | None, versions: Versions) -
 
 def current_versions() -> Versions:
     """The generator's and Blender's versions, read without importing bpy."""
-    generator_version = _generator_attribute("GENERATOR_VERSION") or importlib.metadata.version("wavebench")
+    generator_version = source_version()
     blender_version = _generator_attribute("BLENDER_VERSION") or importlib.metadata.version("bpy")
     return Versions(generator=str(generator_version), blender=str(blender_version))
 

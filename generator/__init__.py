@@ -1,2 +1,21 @@
 """wavebench generator: scene model (plain Python) and its Blender back-end (generator.blender)."""
+from __future__ import annotations
+
+import functools
+import hashlib
+from pathlib import Path
+
 __version__ = "0.1.0"
+
+
+@functools.cache
+def source_version() -> str:
+    """The version that names rendered clips: the release plus a digest of the generator's
+    Python source (e.g. "0.1.0+src.1a2b3c4d5e6f"), so that a change to the rendering code
+    never lets a cache or a resumed render reuse clips made by the old code."""
+    package = Path(__file__).resolve().parent
+    digest = hashlib.sha256()
+    for path in sorted(package.rglob("*.py")):
+        digest.update(path.relative_to(package).as_posix().encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return f"{__version__}+src.{digest.hexdigest()[:12]}"

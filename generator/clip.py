@@ -17,7 +17,7 @@ import cv2
 import numpy as np
 import yaml
 
-from generator import __version__
+from generator import source_version
 from generator.camera import homography_to_prev
 from generator.spec import flight_conditions
 from generator.world import world_ground_truth
@@ -81,7 +81,7 @@ def assemble_annotations(partial: Path, spec: dict) -> dict:
     return {
         "format": FORMAT, "clip_id": spec["clip_id"], "seed": spec["seed"], "fps": spec["camera"]["fps"],
         "width": width, "height": height, "num_frames": end - first, "first_timeline_frame": first,
-        "generator_version": __version__, "blender_version": engine["blender_version"],
+        "generator_version": source_version(), "blender_version": engine["blender_version"],
         "conditions": flight_conditions(spec),
         "world": world_ground_truth(spec),
         "exr_layers": dict(EXR_CHANNELS),

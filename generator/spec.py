@@ -15,7 +15,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from generator import __version__, presets, shake, world
+from generator import presets, shake, source_version, world
 from generator.camera import camera_pose, intrinsics, image_corner_rays
 from generator.schema import BOOLEAN, INTEGER, NUMBER, TEXT, VECTOR, Field, ListOf, check, reference_rows
 from generator.seeding import rng_for
@@ -221,7 +221,7 @@ def resolve_document(doc: SpecDocument) -> dict:
     spec["shake"]["components"] = shake.resolve_components(spec["shake"], spec["seed"])
     _check_view_inside_world(doc, spec)
     spec["actors"] = _resolve_actors(doc, spec)
-    spec["generator_version"] = __version__
+    spec["generator_version"] = source_version()
     return spec
 
 

@@ -197,3 +197,11 @@ def test_conditions_name_the_distractors_not_the_signaller():
     assert {"walk", "run"} <= set(distractors) and "wave_both" not in distractors
     digger_and_waver = resolve_scene(REPO / "scenes" / "people-dig-and-wave.yaml")
     assert "dig" in flight_conditions(digger_and_waver)["distractors"].split(",")
+
+
+def test_resolved_spec_names_the_generator_source_that_renders_it():
+    from generator import __version__, source_version
+    spec = resolve_scene(REPO / "scenes" / "demo.yaml")
+    assert spec["generator_version"] == source_version()
+    release, digest = source_version().split("+src.")
+    assert release == __version__ and len(digest) == 12 and int(digest, 16) >= 0
