@@ -18,9 +18,10 @@ from pathlib import Path
 
 from benchmark.executors import DEFAULT_RENDERER, RenderJob, RenderResult, is_complete, run_jobs
 from benchmark.suites import Suite, SuiteClip
+from generator.api import RenderError
 
 
-class RenderError(RuntimeError):
+class SuiteRenderError(RenderError):
     """Some clips of a suite failed to render; the others are in the cache."""
 
     def __init__(self, failures: list[RenderResult]):
@@ -85,10 +86,10 @@ def render_suite(suite: Suite, executor: str = "local", workers: int = 1, preset
     results = run_jobs(list(jobs.values()), executor, workers, ray_address, progress)
     failures = [r for r in results if not r.ok]
     if failures:
-        raise RenderError(sorted(failures, key=lambda r: keys.index(r.key)))
+        raise SuiteRenderError(sorted(failures, key=lambda r: keys.index(r.key)))
     missing = [clip.id for clip, folder in zip(suite.clips, folders) if not is_complete(folder)]
     if missing:
-        raise RenderError([RenderResult("", cid, False, False, 0.0, 0.0, "no complete clip after rendering")
+        raise SuiteRenderError([RenderResult("", cid, False, False, 0.0, 0.0, "no complete clip after rendering")
                            for cid in missing])
     write_manifest(suite, keys, folders, effective_preset, Path(cache_dir or default_cache_dir()))
     rendered = [r for r in results if r.rendered]

@@ -10,6 +10,7 @@ import argparse
 import importlib
 import sys
 
+from generator.api import RenderError
 from generator.spec_errors import SpecError
 
 SUBCOMMANDS = {
@@ -47,6 +48,9 @@ def main(argv: list[str] | None = None) -> int:
     except SpecError as exc:
         print(f"wavebench {args.command}: {exc}", file=sys.stderr)
         return 2
+    except RenderError as exc:
+        print(f"wavebench {args.command}: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"wavebench {args.command}: interrupted", file=sys.stderr)
         return 130
