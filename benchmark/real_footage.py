@@ -45,7 +45,7 @@ def load_real_suite(doc: SpecDocument, path: Path) -> Suite:
         suite.path = path
         return suite
     labels = doc.data
-    _check_keys(doc, (), labels, LABEL_KEYS, required={"format", "clips"})
+    doc.check_keys((), labels, LABEL_KEYS, required={"format", "clips"})
     if labels["format"] != FORMAT:
         raise doc.error(("format",), f"must be {FORMAT!r}, got {labels['format']!r}")
     entries = labels["clips"]
@@ -64,7 +64,7 @@ def load_real_suite(doc: SpecDocument, path: Path) -> Suite:
 
 
 def _real_clip(doc: SpecDocument, where: tuple, entry, base: Path, default_fps) -> SuiteClip:
-    _check_keys(doc, where, entry, CLIP_KEYS, required={"id", "video", "action"})
+    doc.check_keys(where, entry, CLIP_KEYS, required={"id", "video", "action"})
     clip_id = entry["id"]
     if not isinstance(clip_id, str) or not CLIP_ID_PATTERN.match(clip_id):
         raise doc.error(where + ("id",), f"must be letters, digits, '.', '_' or '-', got {clip_id!r}")
@@ -78,7 +78,7 @@ def _real_clip(doc: SpecDocument, where: tuple, entry, base: Path, default_fps) 
         raise doc.error(where + ("fps",), f"must be a frame rate > 0, got {fps!r}")
     gesture = entry.get("gesture")
     if gesture is not None:
-        _check_keys(doc, where + ("gesture",), gesture, {"start_s", "end_s"}, required={"start_s"})
+        doc.check_keys(where + ("gesture",), gesture, {"start_s", "end_s"}, required={"start_s"})
         for key in ("start_s", "end_s"):
             value = gesture.get(key)
             if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0):
@@ -93,17 +93,6 @@ def _real_clip(doc: SpecDocument, where: tuple, entry, base: Path, default_fps) 
             "boxes": boxes, "converter": CONVERTER_VERSION}
     return SuiteClip(id=clip_id, scene=video, overrides={}, spec=spec, tags=dict(conditions),
                      source=f"{doc.file}:{doc.line_of(where)}")
-
-
-def _check_keys(doc: SpecDocument, where: tuple, value, allowed: set, required: set) -> None:
-    if not isinstance(value, dict):
-        raise doc.error(where, "must be a mapping")
-    for key in value:
-        if key not in allowed:
-            raise doc.error(where + (key,), f"unknown key (known: {', '.join(sorted(allowed))})")
-    for key in sorted(required):
-        if key not in value:
-            raise doc.error(where, f"missing key '{key}'")
 
 
 def _read_boxes(doc: SpecDocument, where: tuple, path: Path) -> list[dict]:

@@ -374,15 +374,7 @@ def _suite_preset(doc: SpecDocument) -> str | None:
 
 
 def _check_mapping(doc: SpecDocument, where: tuple, allowed: set, required: set = frozenset()) -> None:
-    value = doc_value(doc, where)
-    if not isinstance(value, dict):
-        raise doc.error(where, "must be a mapping")
-    for key in value:
-        if key not in allowed:
-            raise doc.error(where + (key,), f"unknown key (known: {', '.join(sorted(allowed))})")
-    for key in sorted(required):
-        if key not in value:
-            raise doc.error(where, f"missing key '{key}'")
+    doc.check_keys(where, doc_value(doc, where), allowed, required)
 
 
 def _resolve_clip(doc: SpecDocument, clip: dict, resolve: Resolver, preset: str | None) -> SuiteClip:

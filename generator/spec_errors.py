@@ -53,6 +53,18 @@ class SpecDocument:
     def error(self, path: KeyPath, message: str) -> SpecError:
         return SpecError(self.file, self.line_of(path), dotted(path), message)
 
+    def check_keys(self, path: KeyPath, value: Any, allowed: set, required: set = frozenset()) -> None:
+        """Raise unless `value` (found at `path`) is a mapping with only `allowed` keys and
+        every `required` one."""
+        if not isinstance(value, dict):
+            raise self.error(path, "must be a mapping")
+        for key in value:
+            if key not in allowed:
+                raise self.error(tuple(path) + (key,), f"unknown key (known: {', '.join(sorted(allowed))})")
+        for key in sorted(required):
+            if key not in value:
+                raise self.error(path, f"missing key '{key}'")
+
 
 def _convert(node: yaml.Node, path: KeyPath, lines: dict, file: str) -> Any:
     lines[path] = node.start_mark.line + 1

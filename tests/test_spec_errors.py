@@ -45,3 +45,13 @@ def test_broken_yaml_and_empty_file_are_spec_errors():
 def test_scalars_keep_their_yaml_types():
     doc = parse_yaml_text("a: 1\nb: 2.5\nc: yes\nd: null\ne: text\n", "t.yaml")
     assert doc.data == {"a": 1, "b": 2.5, "c": True, "d": None, "e": "text"}
+
+
+def test_check_keys_names_the_unknown_key_and_the_missing_one():
+    doc = parse_yaml_text("clip:\n  id: a\n  vidoe: x.mp4\n", "labels.yaml")
+    with pytest.raises(SpecError) as info:
+        doc.check_keys(("clip",), doc.data["clip"], {"id", "video"})
+    assert (info.value.line, info.value.key) == (3, "clip.vidoe")
+    with pytest.raises(SpecError) as info:
+        doc.check_keys(("clip",), {"id": "a"}, {"id", "video"}, required={"video"})
+    assert "missing key 'video'" in str(info.value) and info.value.line == 1
