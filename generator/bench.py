@@ -105,7 +105,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--scene", type=Path, default=DEFAULT_SCENE)
     parser.add_argument("--frames", type=int, default=12)
     parser.add_argument("--presets", default="draft,final")
-    parser.add_argument("--keep", type=Path, default=Path("/tmp/wavebench-bench"),
+    parser.add_argument("--keep", type=Path, default=Path("out") / "bench-render",
                         help="where a frame of each preset is saved as PNG")
     parser.add_argument("--corners", type=Path, nargs="+", metavar="SCENE",
                         help="print FAST statistics of these scenes instead of timing")
