@@ -13,6 +13,11 @@ SENSORS = {
     "firefly_mv": {"resolution": [640, 480], "pixel_um": 6.0, "focal_mm": 3.5, "max_fps": 60.0},
 }
 
+# Ground types, named after what they are; each is calibrated to real drone footage
+# (docs/scene-format.md): mown lawn (~0 FAST-30 corners per 640x360 of open ground) to
+# stubble (a dense static carpet, ~250-430). The recipes are in generator.texture.
+GROUND_KINDS = ("mown_lawn", "meadow", "stubble", "dirt_track")
+
 # Sun elevation/azimuth in degrees (azimuth counter-clockwise from +x, i.e. 90 = sun in +y),
 # strengths in Blender units (sun: W/m^2-ish irradiance; sky: background strength).
 LIGHT = {

@@ -39,6 +39,9 @@ ROCK_ITEM = {
     "yaw_deg": Field(NUMBER, min=-360, max=360, nullable=True),
     "shape_seed": Field(INTEGER, min=0, max=2**31 - 1, nullable=True),
 }
+MARKER_ITEM = {
+    "position": Field(VECTOR, length=2, nullable=True, help="x, y in metres"),
+}
 PATH_ITEM = {
     "start": Field(VECTOR, length=2, nullable=True),
     "end": Field(VECTOR, length=2, nullable=True),
@@ -69,9 +72,9 @@ SCHEMA: dict = {
     "world": {
         "extent_m": Field(VECTOR, [80.0, 80.0], length=2, min=5, max=2000),
         "ground": {
-            "kind": Field(TEXT, "grass", choices=("grass", "meadow", "dry_grass")),
+            "kind": Field(TEXT, "mown_lawn", choices=presets.GROUND_KINDS, help="what the ground is (docs: ground types)"),
             "texel_m": Field(NUMBER, 0.02, min=0.004, max=0.5, help="texture resolution on the ground"),
-            "detail": Field(NUMBER, 1.0, min=0, max=5, help="density of small features (flowers, clover, bare spots)"),
+            "detail": Field(NUMBER, 1.0, min=0, max=5, help="scales the kind's calibrated density of small features"),
             "contrast": Field(NUMBER, 1.0, min=0, max=4),
         },
         "trees": _vegetation(0, [5.0, 9.0], 3.0, 4.0),
@@ -81,6 +84,14 @@ SCHEMA: dict = {
             "radius_m": Field(NUMBER, 12.0, min=0.5, max=1000, help="scattered within this radius of the centre"),
             "size_m": Field(VECTOR, [0.1, 0.4], length=2, min=0.02, max=5),
             "items": ListOf(ROCK_ITEM),
+        },
+        "markers": {
+            "count": Field(INTEGER, 0, min=0, max=200, help="flat discs evenly spaced round the marked workspace's edge"),
+            "area_m": Field(VECTOR, [-4.0, -2.0, 4.0, 2.0], length=4, min=-1000, max=1000,
+                            help="the marked workspace: x_min, y_min, x_max, y_max"),
+            "radius_m": Field(NUMBER, 0.1, min=0.02, max=2, help="disc radius (survey discs: ~0.1)"),
+            "albedo": Field(VECTOR, [0.75, 0.75, 0.72], length=3, min=0, max=1),
+            "items": ListOf(MARKER_ITEM, help="explicit list; when given, count is its length"),
         },
         "paths": {
             "count": Field(INTEGER, 0, min=0, max=10),
@@ -93,6 +104,10 @@ SCHEMA: dict = {
             "gust_strength": Field(NUMBER, 0.3, min=0, max=1, help="relative modulation of the sway amplitude"),
             "gust_period_s": Field(NUMBER, 8.0, min=0.5, max=600),
         },
+    },
+    "layout": {
+        "min_separation_m": Field(NUMBER, 0.0, min=0, max=100,
+                                  help="reject the scene when a signaller comes closer than this to anyone else (0: no check)"),
     },
     "light": {
         "preset": Field(TEXT, "sunny", choices=tuple(presets.LIGHT)),
@@ -137,7 +152,8 @@ SCHEMA: dict = {
     },
     "sensor": {
         "noise_sigma": Field(NUMBER, 1.5, min=0, max=50, help="Gaussian read noise, 8-bit levels"),
-        "blur_sigma_px": Field(NUMBER, 0.0, min=0, max=10, help="Gaussian optical blur"),
+        "blur_sigma_px": Field(NUMBER, 0.5, min=0, max=10,
+                               help="Gaussian optical blur (0.5: edge widths like real drone frames, docs/realism.md)"),
         "jpeg_quality": Field(INTEGER, min=1, max=100, nullable=True, help="compression artefacts; null: none"),
     },
     "render": {
@@ -326,7 +342,10 @@ def _resolve_actors(doc: SpecDocument, spec: dict) -> list:
         raise doc.error(("actors",), "this installation has no people plug-in (generator.humans.spec)")
     from generator.humans import spec as humans_spec
     scene = {**spec, "num_frames": num_frames(spec)}
-    return humans_spec.resolve_actors(doc, ("actors",), scene, rng_for(spec["seed"], "actors"))
+    actors = humans_spec.resolve_actors(doc, ("actors",), scene, rng_for(spec["seed"], "actors"))
+    humans_spec.check_separation(doc, ("layout", "min_separation_m"), actors, spec["duration"],
+                                 spec["layout"]["min_separation_m"])
+    return actors
 
 
 def distractor_actions(actors: list) -> list[str]:

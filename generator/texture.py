@@ -1,25 +1,23 @@
-"""Procedural albedo textures (numpy): seamless grass, leaves, bark, rock and path dirt.
+"""Procedural albedo textures (numpy): seamless ground, leaves, bark, rock and path dirt.
 
 Plain Python. Every texture is a float32 (H, W, 3) array of linear albedo, tileable
 (periodic noise made in the Fourier domain), drawn from an explicit rng. The ground's
-FAST-corner statistics come from here: a soft field of blades and clumps (few corners)
-sprinkled with small high-contrast features (flowers, dark gaps, clover, bare soil) whose
-density `detail` sets, calibrated against real lawn footage (docs/scene-format.md).
+FAST-corner statistics come from here: each ground kind is a soft field of shading (few
+corners) sprinkled with small high-contrast features (flowers, gaps, straw, pebbles) at a
+density calibrated per kind against real drone footage (docs/scene-format.md, `wavebench
+realism`); `detail` scales that density.
 """
 from __future__ import annotations
 
 import numpy as np
 from scipy import fft
 
+from generator.presets import GROUND_KINDS
+
 GROUND_TILE_M = 40.0                     # the ground texture repeats every ~40 m (or 2048 texels)
-GRASS_COLOURS = {                        # linear albedo: base, bare soil
-    "grass": ([0.075, 0.15, 0.028], [0.13, 0.11, 0.07]),
-    "meadow": ([0.085, 0.155, 0.035], [0.13, 0.11, 0.07]),
-    "dry_grass": ([0.19, 0.17, 0.07], [0.2, 0.14, 0.08]),
-}
+SOIL = [0.13, 0.11, 0.07]                # linear albedo of bare soil
 LEAF_TILE_M = 5.0                        # foliage texture tile on the crowns (~1 cm per texel)
 PREFILTER_PIXELS = 0.4                   # pre-filter sigma in image pixels at the view centre
-FEATURES_PER_M2 = 1.0                    # small strong features per square metre at detail = 1
 
 
 def periodic_noise(rng: np.random.Generator, size: int, scale_px: float, slope: float = 0.0) -> np.ndarray:
@@ -74,30 +72,101 @@ def prefilter(albedo: np.ndarray, sigma_texels: float) -> np.ndarray:
     return np.clip(out, 0.0, 1.0)
 
 
-def grass(rng: np.random.Generator, kind: str, texel_m: float, detail: float, contrast: float,
-          size: int, pixel_m: float = 0.0) -> np.ndarray:
-    """Lawn albedo; `pixel_m` (metres of ground per image pixel) sets the pre-filter."""
-    base, soil = (np.array(c, np.float32) for c in GRASS_COLOURS[kind])
-    m = 1.0 / texel_m                                      # texels per metre
-    patches = periodic_noise(rng, size, 1.5 * m, slope=0.5)  # metre-scale lush/dry patches
+def _sprinkle(albedo: np.ndarray, rng: np.random.Generator, texel_m: float, per_m2: float,
+              features: list) -> None:
+    """Blend small features into `albedo` in place: (share of the count, radius in metres,
+    colour (linear albedo), strength) each; `per_m2` features per square metre in all."""
+    size = albedo.shape[0]
+    n = int(per_m2 * (size * texel_m) ** 2)
+    for share, radius_m, colour, strength in features:
+        mask = blobs(rng, size, int(share * n), max(radius_m / texel_m, 0.5)) * strength
+        albedo += mask[..., None] * (np.array(colour, np.float32) - albedo)
+
+
+def _shade(base: list, shade: np.ndarray, hue: np.ndarray, hue_gain: float) -> np.ndarray:
+    albedo = np.array(base, np.float32)[None, None, :] * shade[..., None]
+    albedo[..., 0] *= 1.0 + hue_gain * hue
+    return albedo
+
+
+def mown_lawn(rng: np.random.Generator, texel_m: float, detail: float, contrast: float, size: int) -> np.ndarray:
+    """Short, even grass: fine blade grain, faint mowing stripes and patches, almost no point
+    features (a real mown lawn from 10 m has ~0 FAST-30 corners off its markers and people)."""
+    m = 1.0 / texel_m                                          # texels per metre
+    patches = periodic_noise(rng, size, 2.0 * m, slope=0.5)
+    stripes = np.sin(2 * np.pi * np.arange(size) * texel_m / 1.6).astype(np.float32)[None, :]
+    blades = periodic_noise(rng, size, 0.6)
+    hue = periodic_noise(rng, size, 3.0 * m)
+    shade = 1.0 + contrast * (0.1 * patches + 0.03 * stripes + 0.15 * blades)
+    albedo = _shade([0.085, 0.15, 0.04], shade, hue, 0.08 * contrast)
+    _sprinkle(albedo, rng, texel_m, 0.01 * detail, [(0.6, 0.02, [0.03, 0.05, 0.015], 0.6),
+                                                    (0.4, 0.1, SOIL, 0.5)])
+    return albedo
+
+
+def meadow(rng: np.random.Generator, texel_m: float, detail: float, contrast: float, size: int) -> np.ndarray:
+    """Uncut grass with clumps, clover and flowers: a moderate carpet of FAST corners."""
+    m = 1.0 / texel_m
+    patches = periodic_noise(rng, size, 1.5 * m, slope=0.5)
     clumps = periodic_noise(rng, size, 0.08 * m)
     blades = periodic_noise(rng, size, 0.6)
     hue = periodic_noise(rng, size, 2.5 * m)
     shade = 1.0 + contrast * (0.12 * patches + 0.08 * clumps + 0.10 * blades)
-    albedo = base[None, None, :] * shade[..., None]
-    albedo[..., 0] *= 1.0 + 0.15 * contrast * hue
-    area_m2 = (size * texel_m) ** 2
-    n = int(FEATURES_PER_M2 * detail * area_m2)
-    features = [  # (share of n, radius in metres, colour (linear albedo), strength)
+    albedo = _shade([0.085, 0.155, 0.035], shade, hue, 0.15 * contrast)
+    _sprinkle(albedo, rng, texel_m, 1.0 * detail, [
         (0.30, 0.012, [0.55, 0.55, 0.5], 1.0),     # white clover flowers
         (0.15, 0.012, [0.55, 0.45, 0.05], 1.0),    # yellow flowers (dandelions, buttercups)
         (0.35, 0.02, [0.02, 0.035, 0.01], 0.9),    # dark gaps between clumps
         (0.15, 0.05, [0.12, 0.2, 0.05], 0.7),      # clover patches
-        (0.05, 0.12, list(soil), 0.8),             # bare soil
-    ]
-    for share, radius_m, colour, strength in features:
-        mask = blobs(rng, size, int(share * n), max(radius_m * m, 0.5)) * strength
-        albedo += mask[..., None] * (np.array(colour, np.float32) - albedo)
+        (0.05, 0.12, SOIL, 0.8),                   # bare soil
+    ])
+    return albedo
+
+
+def stubble(rng: np.random.Generator, texel_m: float, detail: float, contrast: float, size: int) -> np.ndarray:
+    """A harvested cereal field: pale straw in drill rows, dark gaps of soil and shadow between
+    the stalks, and broad harvester swaths (a dense static carpet of corners, like the real
+    stubble field's 250-430 FAST-30 corners per 640x360)."""
+    m = 1.0 / texel_m
+    x = np.arange(size, dtype=np.float32) * texel_m
+    rows = 0.5 + 0.5 * np.cos(2 * np.pi * x / 0.16)[:, None]   # drill rows every 16 cm (along x)
+    swaths = periodic_noise(rng, size, 2.5 * m, slope=0.3)
+    straw = periodic_noise(rng, size, 0.7)
+    shade = 1.0 + contrast * (0.1 * swaths + 0.2 * straw + 0.1 * (rows - 0.5))
+    albedo = _shade([0.32, 0.27, 0.15], shade, periodic_noise(rng, size, 3.0 * m), 0.05 * contrast)
+    _sprinkle(albedo, rng, texel_m, 150.0 * detail, [
+        (0.7, 0.012, [0.07, 0.06, 0.035], 0.9),    # gaps: soil and shadow between stalks
+        (0.3, 0.01, [0.5, 0.45, 0.3], 0.8),        # bright stalk tips and loose straw
+    ])
+    return albedo
+
+
+def dirt_track(rng: np.random.Generator, texel_m: float, detail: float, contrast: float, size: int) -> np.ndarray:
+    """Packed earth with wheel ruts along x, clods and pebbles."""
+    m = 1.0 / texel_m
+    y = np.arange(size, dtype=np.float32) * texel_m
+    ruts = np.cos(2 * np.pi * y / 1.8).astype(np.float32)[:, None]
+    patches = periodic_noise(rng, size, 1.0 * m, slope=0.5)
+    grain = periodic_noise(rng, size, 0.8)
+    shade = 1.0 + contrast * (0.1 * patches + 0.05 * ruts + 0.12 * grain)
+    albedo = _shade([0.2, 0.16, 0.11], shade, periodic_noise(rng, size, 2.0 * m), 0.05 * contrast)
+    _sprinkle(albedo, rng, texel_m, 25.0 * detail, [
+        (0.6, 0.015, [0.08, 0.065, 0.045], 0.8),   # clods and their shadows
+        (0.4, 0.012, [0.38, 0.35, 0.3], 0.8),      # pale pebbles
+    ])
+    return albedo
+
+
+GROUND_RECIPES = {"mown_lawn": mown_lawn, "meadow": meadow, "stubble": stubble, "dirt_track": dirt_track}
+assert tuple(GROUND_RECIPES) == GROUND_KINDS
+
+
+def ground(rng: np.random.Generator, kind: str, texel_m: float, detail: float, contrast: float,
+           size: int, pixel_m: float = 0.0) -> np.ndarray:
+    """Ground albedo of one of GROUND_KINDS; `detail` scales the kind's calibrated density of
+    small features, `contrast` its shading; `pixel_m` (metres of ground per image pixel) sets
+    the pre-filter."""
+    albedo = GROUND_RECIPES[kind](rng, texel_m, detail, contrast, size)
     return prefilter(np.clip(albedo, 0.0, 1.0), PREFILTER_PIXELS * pixel_m / texel_m)
 
 

@@ -1,4 +1,4 @@
-"""Drawing the field's contents from the seed: trees, bushes, rocks and paths.
+"""Drawing the field's contents from the seed: trees, bushes, rocks, paths and markers.
 
 Plain Python. Each kind gets its own random stream, and each item's missing values are
 drawn in a fixed order, so an explicit item list (as in scene.resolved.yaml) resolves to
@@ -14,7 +14,7 @@ from generator.seeding import rng_for
 from generator.spec_errors import SpecDocument
 
 # Instance ids (object pass indices in the EXR's IndexOB channel); 1..999 are people's.
-ID_SKY, ID_GROUND, ID_PATHS, ID_ROCKS, ID_TREES, ID_BUSHES = 0, 1000, 1001, 1100, 2000, 3000
+ID_SKY, ID_GROUND, ID_PATHS, ID_ROCKS, ID_TREES, ID_BUSHES, ID_MARKERS = 0, 1000, 1001, 1100, 2000, 3000, 4000
 SIDE_AXES = {"north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0)}
 
 
@@ -83,6 +83,37 @@ def _resolve_rocks(section: dict, rng: np.random.Generator) -> dict:
     return {**section, "count": len(out), "items": out}
 
 
+def marker_ring(area: list, count: int) -> list:
+    """`count` points on the edge of the rectangle `area` (x0, y0, x1, y1): its corners first
+    (anticlockwise from (x0, y0)), then the rest shared among the sides in proportion to their
+    lengths (largest remainder) and evenly spaced along each side."""
+    x0, y0, x1, y1 = area
+    corners = [[x0, y0], [x1, y0], [x1, y1], [x0, y1]]
+    points = [list(map(float, c)) for c in corners[:count]]
+    extra = max(0, count - 4)
+    sides = list(zip(corners, corners[1:] + corners[:1]))
+    lengths = [math.dist(a, b) for a, b in sides]
+    quotas = [extra * length / max(sum(lengths), 1e-12) for length in lengths]
+    shares = [int(q) for q in quotas]
+    for i in sorted(range(4), key=lambda i: shares[i] - quotas[i])[:extra - sum(shares)]:
+        shares[i] += 1
+    for (a, b), n in zip(sides, shares):
+        for k in range(1, n + 1):
+            t = k / (n + 1)
+            points.append([float(a[0] + t * (b[0] - a[0])), float(a[1] + t * (b[1] - a[1]))])
+    return points
+
+
+def _resolve_markers(section: dict) -> dict:
+    x0, y0, x1, y1 = section["area_m"]
+    if section["items"] is not None:
+        items = [dict(item) for item in section["items"]]
+    else:
+        items = [{"position": p} for p in marker_ring([min(x0, x1), min(y0, y1), max(x0, x1), max(y0, y1)],
+                                                        section["count"])]
+    return {**section, "count": len(items), "items": items}
+
+
 def _resolve_paths(section: dict, extent: list, rng: np.random.Generator) -> dict:
     given = section["items"]
     items = given if given is not None else [{} for _ in range(section["count"])]
@@ -105,18 +136,20 @@ def _resolve_paths(section: dict, extent: list, rng: np.random.Generator) -> dic
 
 
 def resolve_world(doc: SpecDocument, world: dict, seed: int) -> dict:
-    given = {kind: world[kind]["items"] is not None for kind in ("trees", "bushes", "rocks")}
+    given = {kind: world[kind]["items"] is not None for kind in ("trees", "bushes", "rocks", "markers")}
     world = dict(world)
     for kind, bush in (("trees", False), ("bushes", True)):
         world[kind] = _resolve_swaying(world[kind], world["wind"], rng_for(seed, kind), bush)
     world["rocks"] = _resolve_rocks(world["rocks"], rng_for(seed, "rocks"))
     world["paths"] = _resolve_paths(world["paths"], world["extent_m"], rng_for(seed, "paths"))
+    world["markers"] = _resolve_markers(world["markers"])
     half = [v / 2 for v in world["extent_m"]]
-    for kind in ("trees", "bushes", "rocks"):
+    for kind in ("trees", "bushes", "rocks", "markers"):
         for i, item in enumerate(world[kind]["items"]):
             x, y = item["position"]
             if abs(x) > half[0] or abs(y) > half[1]:
-                raise doc.error(("world", kind, "items", i, "position") if given[kind] else ("world", kind, "distance_m"),
+                origin = {"trees": "distance_m", "bushes": "distance_m", "rocks": "radius_m", "markers": "area_m"}[kind]
+                raise doc.error(("world", kind, "items", i, "position") if given[kind] else ("world", kind, origin),
                                 f"({x:.1f}, {y:.1f}) is outside the world (extent_m {world['extent_m']})")
     return world
 
@@ -142,6 +175,9 @@ def world_ground_truth(spec: dict) -> dict:
                       "radius_m": item["radius_m"], "sway_hz": item["sway_hz"],
                       "sway_amplitude_deg": item["sway_amplitude_deg"]}
                      for i, item in enumerate(spec["world"][kind]["items"])]
+    out["markers"] = [{"id": f"marker-{i}", "instance_id": ID_MARKERS + i, "position": [*item["position"], 0.0],
+                       "radius_m": spec["world"]["markers"]["radius_m"]}
+                      for i, item in enumerate(spec["world"]["markers"]["items"])]
     out["instance_ids"] = {"sky": ID_SKY, "ground": ID_GROUND, "paths": ID_PATHS, "rocks": ID_ROCKS,
-                           "trees": ID_TREES, "bushes": ID_BUSHES}
+                           "trees": ID_TREES, "bushes": ID_BUSHES, "markers": ID_MARKERS}
     return out

@@ -3,7 +3,7 @@
 seed: 303
 duration: 10.0
 world:
-  ground: {kind: dry_grass}
+  ground: {kind: mown_lawn}
   trees: {count: 6, side: west, distance_m: 4.0, spread_m: 4.0}
   bushes: {count: 4, side: west, distance_m: 2.5}
   wind: {strength: 0.5}

@@ -4,7 +4,7 @@
 seed: 101
 duration: 12.0
 world:
-  ground: {kind: grass, detail: 1.0}
+  ground: {kind: mown_lawn, detail: 1.0}
   trees: {count: 7, side: north, distance_m: 3.0, spread_m: 5.0, height_m: [5.0, 10.0]}
   bushes: {count: 6, side: north, distance_m: 1.5}
   rocks: {count: 8}

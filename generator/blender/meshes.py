@@ -1,4 +1,4 @@
-"""Procedural meshes with UV maps: ground plane, path strips, rocks, trees and bushes.
+"""Procedural meshes with UV maps: ground plane, path strips, marker discs, rocks, trees and bushes.
 
 Object origins: the ground's at the world origin; a tree's, bush's or rock's at its base
 on the ground, so that sway is a rotation about the origin.
@@ -56,6 +56,16 @@ def path_strip(start: list, end: list, width: float, tile_m: float) -> bmesh.typ
     for a, b in zip(rows, rows[1:]):
         bm.faces.new((a[0], b[0], b[1], a[1]))
     set_uvs(bm, lambda co: (co.x / tile_m, co.y / tile_m))
+    return bm
+
+
+def disc(radius: float, segments: int = 24) -> bmesh.types.BMesh:
+    """A flat disc in the plane z = 0.01 m (just above the ground), centred on the origin."""
+    bm = bmesh.new()
+    ring = [bm.verts.new((radius * math.cos(2 * math.pi * k / segments),
+                          radius * math.sin(2 * math.pi * k / segments), 0.01)) for k in range(segments)]
+    bm.faces.new(ring)
+    set_uvs(bm, lambda co: (0.5 + co.x / (2 * radius), 0.5 + co.y / (2 * radius)))
     return bm
 
 

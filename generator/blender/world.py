@@ -12,7 +12,7 @@ import numpy as np
 from mathutils import Matrix
 
 from generator import texture, world as world_model
-from generator.world import ID_BUSHES, ID_GROUND, ID_PATHS, ID_ROCKS, ID_TREES
+from generator.world import ID_BUSHES, ID_GROUND, ID_MARKERS, ID_PATHS, ID_ROCKS, ID_TREES
 from generator.blender import materials, meshes
 from generator.camera import ground_sample_distance
 from generator.seeding import rng_for
@@ -47,14 +47,14 @@ def _attach(obj: bpy.types.Object, pass_index: int, parent: bpy.types.Object) ->
 
 
 def _ground_and_clutter(spec: dict, collection, material) -> None:
-    """The textured ground, dirt paths and rocks (static)."""
+    """The textured ground, dirt paths, marker discs and rocks (static)."""
     seed, w = spec["seed"], spec["world"]
     ground_cfg = w["ground"]
     size = texture.ground_size(ground_cfg["texel_m"])
-    albedo = texture.grass(rng_for(seed, "ground"), ground_cfg["kind"], ground_cfg["texel_m"],
-                           ground_cfg["detail"], ground_cfg["contrast"], size, ground_sample_distance(spec))
+    albedo = texture.ground(rng_for(seed, "ground"), ground_cfg["kind"], ground_cfg["texel_m"],
+                            ground_cfg["detail"], ground_cfg["contrast"], size, ground_sample_distance(spec))
     ground = meshes.mesh_object("ground", meshes.ground(w["extent_m"], ground_cfg["texel_m"], size),
-                                material("grass", albedo), collection)
+                                material("ground", albedo), collection)
     ground.pass_index = ID_GROUND
     textures = rng_for(seed, "clutter-textures")
     dirt = material("dirt", texture.flat_noise(textures, DIRT, 0.35, 2.0, 256))
@@ -62,6 +62,12 @@ def _ground_and_clutter(spec: dict, collection, material) -> None:
         strip = meshes.mesh_object(f"path-{i}", meshes.path_strip(path["start"], path["end"], path["width_m"], 2.5),
                                    dirt, collection)
         strip.pass_index = ID_PATHS + i
+    markers = w["markers"]
+    disc_material = material("marker", np.full((4, 4, 3), markers["albedo"], np.float32))
+    for i, item in enumerate(markers["items"]):
+        obj = meshes.mesh_object(f"marker-{i}", meshes.disc(markers["radius_m"]), disc_material, collection)
+        obj.location = (*item["position"], 0.0)
+        obj.pass_index = ID_MARKERS + i
     rock_material = material("rock", texture.flat_noise(textures, ROCK, 0.3, 6.0, 128))
     for i, item in enumerate(w["rocks"]["items"]):
         obj = meshes.mesh_object(f"rock-{i}", meshes.rock(item["size_m"], np.random.default_rng(item["shape_seed"])),

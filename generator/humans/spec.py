@@ -330,3 +330,32 @@ def resolve_actors(doc: SpecDocument, path: tuple, scene: dict, rng: np.random.G
     used: set[int] = set()
     rngs = rng.spawn(len(actors))
     return [_resolve_actor(c, a, path + (i,), i, used, scene, rngs[i]) for i, a in enumerate(actors)]
+
+
+def closest_approach(actors: list, duration_s: float, step_s: float = 0.1) -> tuple[float, int, int, float] | None:
+    """The smallest ground distance (m) between a person who gives the signal (a gesture
+    action anywhere in the timeline) and any other person, sampled every `step_s`:
+    (distance, signaller id, other id, time) or None when there is no such pair."""
+    from generator.humans.motion import actor_state
+    signallers = [a for a in actors if any(ACTIONS[s["action"]].gesture for s in a["timeline"])]
+    closest = None
+    for t in np.arange(0.0, duration_s + 1e-9, step_s):
+        states = {a["id"]: actor_state(a, float(t)).position for a in actors}
+        for s in signallers:
+            for other in actors:
+                if other["id"] == s["id"]:
+                    continue
+                d = float(np.linalg.norm(states[s["id"]] - states[other["id"]]))
+                if closest is None or d < closest[0]:
+                    closest = (d, s["id"], other["id"], float(t))
+    return closest
+
+
+def check_separation(doc: SpecDocument, path: tuple, actors: list, duration_s: float, min_m: float) -> None:
+    """Reject a layout in which a signaller comes closer than `min_m` to anyone else (the
+    paper's people acted metres apart, each in a marked workspace)."""
+    closest = closest_approach(actors, duration_s) if min_m > 0 else None
+    if closest is not None and closest[0] < min_m:
+        d, s, other, t = closest
+        raise doc.error(path, f"person {other} comes within {d:.2f} m of signaller {s} at t = {t:.1f} s; "
+                        f"the layout asks for at least {min_m:g} m")

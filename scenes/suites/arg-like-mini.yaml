@@ -6,7 +6,7 @@
 # a seed: it draws the person's body and outfit.
 name: arg-like-mini
 description: "UCF-ARG aerial analogue, mini: 1 actor; wave in 2 directions, walk and run in 1 = 4 clips of 8 s"
-preset: draft
+preset: final
 paper: {table: "II, III", dataset: UCF-ARG aerial, clips_per_action: 48, detection_rate: 0.5625,
         fdr_wave: 0.0416, miss_rate: 0.3958, fdr_walk: 0.1667, fdr_run: 0.0}
 clips:

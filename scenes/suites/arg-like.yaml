@@ -5,7 +5,7 @@
 # a seed: it draws the person's body and outfit.
 name: arg-like
 description: "UCF-ARG aerial analogue at the paper's size: 12 actors x 4 directions x wave, walk, run = 144 clips of 10 s (Tables II, III: 48 clips per action)"
-preset: draft
+preset: final
 paper: {table: "II, III", dataset: UCF-ARG aerial, clips_per_action: 48, detection_rate: 0.5625,
         fdr_wave: 0.0416, miss_rate: 0.3958, fdr_walk: 0.1667, fdr_run: 0.0}
 clips:

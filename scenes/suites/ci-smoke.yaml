@@ -4,7 +4,7 @@
 # the hovering waver it reports the signal after about 6 s.
 name: ci-smoke
 description: CI smoke test - four tiny clips, renders and scores in a few minutes
-preset: draft
+preset: final
 definitions:
   tiny: &tiny {sensor: custom, resolution: [160, 120], hfov_deg: 40, fps: 12, gimbal_pitch_deg: -60}
 clips:
@@ -27,9 +27,10 @@ clips:
       render.preview: false
       flight: {mode: legs, a: [-1.5, -7.0], b: [1.5, -7.0], altitude_m: 10.0, speed_mps: 0.8, hover_s: 1.0}
       shake.level: medium
+      layout.min_separation_m: 3.0      # the tiny 40 deg view is ~8 m wide: closer than the base's 4.5 m
       actors:
         - {id: 1, action: wave_both, position: [0.5, 0.3], heading_deg: -90}
-        - {id: 2, action: walk, path: [[-3.0, -1.5], [3.0, -1.5]]}
+        - {id: 2, action: walk, path: [[-3.0, -2.8], [3.0, -2.8]]}
   - id: trees-wind-9m
     scene: bases/field-hover.yaml
     overrides:

@@ -5,7 +5,7 @@
 # person's body and outfit.
 name: kth-like-mini
 description: "KTH analogue, mini: 1 actor x 4 scenarios x wave, walk, run = 12 clips of 6 s"
-preset: draft
+preset: final
 paper: {table: "II, III", dataset: KTH, clips_per_action: 100, detection_rate: 0.78,
         fdr_wave: 0.0, miss_rate: 0.22, fdr_walk: 0.13, fdr_run: 0.0}
 definitions:

@@ -5,7 +5,7 @@
 # person's body and outfit.
 name: kth-like
 description: "KTH analogue at the paper's size: 25 actors x 4 scenarios x wave, walk, run = 300 clips of 20 s (Tables II, III: 100 clips per action)"
-preset: draft
+preset: final
 paper: {table: "II, III", dataset: KTH, clips_per_action: 100, detection_rate: 0.78,
         fdr_wave: 0.0, miss_rate: 0.22, fdr_walk: 0.13, fdr_run: 0.0}
 definitions:

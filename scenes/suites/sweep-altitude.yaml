@@ -3,7 +3,7 @@
 # person waving at it). A seed redraws the person, the ground and the vegetation.
 name: sweep-altitude
 description: "Sweep of altitude (5 to 40 m), full: five seeds, 12 s clips"
-preset: draft
+preset: final
 clips:
   - sweep:
       scene: bases/field-hover.yaml

@@ -3,7 +3,7 @@
 # person waving at it). A seed redraws the person, the ground and the vegetation.
 name: sweep-shake
 description: "Sweep of shake amplitude (gimbal residual, rms degrees per axis), full: five seeds, 12 s clips"
-preset: draft
+preset: final
 clips:
   - sweep:
       scene: bases/field-hover.yaml

@@ -3,7 +3,7 @@
 # person waving at it). A seed redraws the person, the ground and the vegetation.
 name: sweep-sun-mini
 description: "Sweep of sun elevation (degrees above the horizon), mini: one seed, 8 s clips"
-preset: draft
+preset: final
 clips:
   - sweep:
       scene: bases/field-hover.yaml

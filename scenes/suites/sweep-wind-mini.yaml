@@ -3,7 +3,7 @@
 # person waving at it). A seed redraws the person, the ground and the vegetation.
 name: sweep-wind-mini
 description: "Sweep of wind in the trees and bushes (0 calm to 3 strong), mini: one seed, 8 s clips"
-preset: draft
+preset: final
 clips:
   - sweep:
       scene: bases/field-hover.yaml

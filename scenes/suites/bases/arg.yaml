@@ -7,7 +7,7 @@ camera: {sensor: custom, resolution: [960, 540], hfov_deg: 62, fps: 30, gimbal_p
 flight: {mode: hover, a: [0.0, -18.0], altitude_m: 20.0, heading_deg: 90}
 world:
   extent_m: [300, 300]
-  ground: {kind: dry_grass, detail: 0.6, contrast: 0.8}
+  ground: {kind: dirt_track}
   wind: {strength: 0.3}
 light: {preset: sunny, sun_elevation_deg: 40}
 shake: {level: high, gimbal_deg: 1.2, gimbal_band_hz: [0.5, 4.0], drift_m: 0.3, drift_band_hz: [0.1, 1.5]}

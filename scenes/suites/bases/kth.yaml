@@ -9,7 +9,7 @@ camera: {sensor: custom, resolution: [160, 120], hfov_deg: 24, fps: 25, gimbal_p
 flight: {mode: hover, a: [0.0, -9.0], altitude_m: 3.0, heading_deg: 90}
 world:
   extent_m: [300, 300]
-  ground: {kind: dry_grass, detail: 1.0, contrast: 1.0}
+  ground: {kind: mown_lawn, detail: 1.0, contrast: 1.0}
   wind: {strength: 0.0}
 light: {preset: overcast}
 shake: {level: none}

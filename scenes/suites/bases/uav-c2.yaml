@@ -1,18 +1,22 @@
 # UAV field trial, condition C2 of Table IV: Location 1, noon, overcast.
-# The drone flies 10 m legs A <-> B at a fixed altitude and heading, camera looking north
-# at the workspace with the vegetation in view at the top of the image (paper Sec. IV-B:
-# "the vegetation be visible at all times"). Suites set the
-# altitude, the duration and the actors (subject and distractors).
+# The drone flies 10 m legs A <-> B at a fixed altitude and heading (1.25 m/s, 1.5 s hovers
+# at the waypoints), camera looking north at the workspace with the vegetation in view at
+# the top of the image (paper Sec. IV-B: "the vegetation be visible at all times"). Both
+# locations were open grass fields with trees and bushes at one side; the workspace's corners
+# are marked with survey discs, and the subject stays at least 4 m from every distractor.
+# Suites set the altitude, the duration and the actors (subject and distractors).
 seed: 101
-duration: 27.5
-camera: {fps: 30, gimbal_pitch_deg: -60}
+duration: 36.0
+camera: {fps: 15, gimbal_pitch_deg: -60}
 flight: {mode: legs, a: [-5.0, -7.0], b: [5.0, -7.0], altitude_m: 12.0, heading_deg: 90,
-         speed_mps: 1.5, accel_mps2: 1.0, hover_s: 1.0}
+         speed_mps: 1.25, accel_mps2: 0.5, hover_s: 1.5}
+layout: {min_separation_m: 4.0}
 world:
   extent_m: [120, 120]
-  ground: {kind: grass}
-  trees: {count: 6, side: north, distance_m: 4.0}
+  ground: {kind: mown_lawn}
+  trees: {count: 6, side: north, distance_m: 5.5, spread_m: 2.0}
   bushes: {count: 0}
+  markers: {count: 4, area_m: [-5.5, -3.0, 5.5, 3.5]}
   wind: {strength: 0.8}
 light: {preset: overcast, sun_elevation_deg: 72.0, sun_azimuth_deg: 180.0}
 shake: {level: low}
