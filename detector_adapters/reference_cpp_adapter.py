@@ -2,7 +2,8 @@
 
 The binary `build/reference_cpp/wavebench-refdet` is built by scripts/setup.sh; `prepare`
 builds it there with CMake when it is missing. Each adapter is one preset plus, for the
-ablations, one switch; the binary speaks docs/adapter-protocol.md itself.
+ablations, one switch (`reference_cpp_original` picks the library config by frame width);
+the binary speaks docs/adapter-protocol.md itself.
 """
 from __future__ import annotations
 
@@ -46,18 +47,49 @@ def build(force: bool = False) -> Path:
     return BINARY
 
 
+# The authors' library shipped one config per data source; the footage's frame width
+# picks the one they would have used: (widest frame it serves, preset).
+LIBRARY_CONFIGS = (
+    (320, "original"),           # config/kth.ini: KTH, 160x120
+    (800, "original_pelican"),   # config/pelican.ini: their on-board camera, 640x480
+    (None, "original_ucf_arg"),  # config/ucf_arg.ini: UCF-ARG aerial, 960x540
+)
+_PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
+
+
+def png_width(path: Path) -> int | None:
+    """The width in a PNG file's header, or None when the file does not start as a PNG."""
+    with open(path, "rb") as f:
+        head = f.read(24)
+    if len(head) < 24 or head[:8] != _PNG_SIGNATURE or head[12:16] != b"IHDR":
+        return None
+    return int.from_bytes(head[16:20], "big")
+
+
+def library_config_for(width: int | None) -> str:
+    """The `original*` preset for frames `width` pixels wide (None: unknown -> kth.ini)."""
+    for widest, preset in LIBRARY_CONFIGS:
+        if width is None or widest is None or width <= widest:
+            return preset
+    raise AssertionError("LIBRARY_CONFIGS ends with a catch-all")
+
+
 class _ReferenceCpp(Adapter):
     """One preset of the C++ detector; subclasses set `preset` and `settings`."""
 
-    version = "1"
+    version = "2"
     preset = "paper"
     settings: tuple[str, ...] = ()  # extra "key=value" overrides
 
     def prepare(self) -> None:
         build()
 
+    def preset_for(self, frames_dir: Path) -> str:
+        return self.preset
+
     def command(self, frames_dir: Path, fps: float) -> list[str]:
-        argv = [str(BINARY), "--frames", str(frames_dir), "--fps", repr(float(fps)), "--preset", self.preset]
+        argv = [str(BINARY), "--frames", str(frames_dir), "--fps", repr(float(fps)),
+                "--preset", self.preset_for(frames_dir)]
         for setting in self.settings:
             argv += ["--set", setting]
         return argv
@@ -65,13 +97,29 @@ class _ReferenceCpp(Adapter):
 
 class ReferenceCppPaper(_ReferenceCpp):
     name = "reference_cpp_paper"
-    description = "the paper's pipeline as written (Sec. III), C++ on OpenCV 4.6"
+    description = ("the paper's pipeline as written (Sec. III); values it does not give are the "
+                   "authors' library's; C++ on OpenCV 4.6")
 
 
 class ReferenceCppOriginal(_ReferenceCpp):
     name = "reference_cpp_original"
-    preset = "original"
-    description = "the pipeline with the authors' library's behaviour (dt = 1/fps)"
+    description = ("the authors' library's behaviour (16-bit motion sum, dt fixed, not wall-clock) "
+                   "with the config it ships for the footage's frame size: kth.ini, pelican.ini or ucf_arg.ini")
+
+    def preset_for(self, frames_dir: Path) -> str:
+        for path in sorted(Path(frames_dir).glob("*.png")):
+            width = png_width(path)
+            if width is not None:
+                return library_config_for(width)
+        return library_config_for(None)
+
+
+class ReferenceCppWavebench(_ReferenceCpp):
+    name = "reference_cpp_wavebench"
+    preset = "wavebench"
+    description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
+                   "only moving features clustered, fixed eps, blurred motion image, failure checks), "
+                   "tuned on the synthetic renders; neither the paper nor the library")
 
 
 class ReferenceCppNoEgomotion(_ReferenceCpp):

@@ -1,7 +1,11 @@
 """The reference C++ detector on clips these tests make with OpenCV (synthetic.py): a
 textured ground under a drifting, shaking camera with (a) a figure waving both arms,
 (b) the same figure walking while waving, (c) nothing moving. Plus the C++ unit-test
-executable, determinism, the reference path, the adapters and bad input."""
+executable, determinism, the reference path, the presets, the adapters and bad input.
+
+The detection-quality tests run the `wavebench` preset, the one tuned on such renders;
+`paper` and `original` are held to what they do on them: the waver is periodic at twice
+its rate on its body, nothing periodic on still ground."""
 from __future__ import annotations
 
 import json
@@ -15,13 +19,16 @@ import pytest
 from detector_adapters.reference_cpp.synthetic import ClipSpec, figure_box, write_frames
 from detector_adapters.reference_cpp_adapter import (
     BINARY, UNIT_TESTS, ReferenceCppNoEgomotion, ReferenceCppNoStationarity, ReferenceCppOriginal,
-    ReferenceCppPaper, build)
+    ReferenceCppPaper, ReferenceCppWavebench, build, library_config_for, png_width)
 
 FPS = 25.0
 WAVE = ClipSpec(width=256, height=192, fps=FPS, seconds=6.0, scenario="wave", wave_hz=1.0, seed=1)
 WALK = ClipSpec(width=256, height=192, fps=FPS, seconds=6.0, scenario="wave_translate", wave_hz=1.0, seed=2)
 STILL = ClipSpec(width=256, height=192, fps=FPS, seconds=6.0, scenario="static", seed=3)
 WINDOW = int(4 * FPS)  # N = 4 x fps: decisions start at frame N
+TUNED = ("--preset", "wavebench")  # the preset tuned on synthetic renders
+PRESETS = ["paper", "original", "original_pelican", "original_ucf_arg", "original_8bit", "wavebench",
+           "arg", "kth", "uav"]
 
 
 @pytest.fixture(scope="session")
@@ -75,7 +82,7 @@ def test_cpp_unit_tests_pass(binary):
 
 
 def test_waving_figure_is_a_stationary_periodic_track_on_the_figure(binary, clips):
-    lines = detect(binary, clips["wave"])
+    lines = detect(binary, clips["wave"], *TUNED)
     assert [r["frame"] for r in lines] == list(range(WAVE.frame_count))
     assert not any(signal_tracks(r) for r in lines[:WINDOW - 1]), "a decision before a full window"
     late = lines[WINDOW + 10:]
@@ -92,8 +99,17 @@ def test_waving_figure_is_a_stationary_periodic_track_on_the_figure(binary, clip
     assert detected >= 0.9 * len(late), f"detected on {detected} of {len(late)} late frames"
 
 
+@pytest.mark.parametrize("preset", ["paper", "original"])
+def test_paper_and_original_find_the_waver_periodic_at_twice_its_rate(binary, clips, preset):
+    late = detect(binary, clips["wave"], "--preset", preset)[WINDOW + 10:]
+    on_figure = sum(any(t["periodic"] and centre_inside(t, figure_box(WAVE, r["frame"] / FPS))
+                        and abs(t["frequency_hz"] - 2 * WAVE.wave_hz) <= 0.26 for t in r["tracks"])
+                    for r in late)
+    assert on_figure >= 0.9 * len(late), f"{preset}: periodic on the figure in {on_figure} of {len(late)}"
+
+
 def test_translating_figure_is_periodic_but_not_stationary(binary, clips):
-    late = detect(binary, clips["walk"])[WINDOW + 10:]
+    late = detect(binary, clips["walk"], *TUNED)[WINDOW + 10:]
     assert not any(signal_tracks(r) for r in late)
     on_figure = [t for r in late for t in r["tracks"]
                  if t["periodic"] and centre_inside(t, figure_box(WALK, r["frame"] / FPS))]
@@ -101,16 +117,17 @@ def test_translating_figure_is_periodic_but_not_stationary(binary, clips):
     assert all(t["displacement_px"] > 30 and not t["stationary"] for t in on_figure)
 
 
-def test_nothing_moving_gives_no_periodic_track(binary, clips):
-    lines = detect(binary, clips["still"])
+@pytest.mark.parametrize("preset", ["paper", "original", "wavebench"])
+def test_nothing_moving_gives_no_periodic_track(binary, clips, preset):
+    lines = detect(binary, clips["still"], "--preset", preset)
     assert len(lines) == STILL.frame_count
     assert not any(t["periodic"] for r in lines for t in r["tracks"])
 
 
 def test_ablation_without_stationarity_accepts_the_walker(binary, clips):
-    argv = ReferenceCppNoStationarity().command(clips["walk"], FPS) + ["--no-timings"]
-    late = [json.loads(x) for x in subprocess.run(argv, capture_output=True, text=True, check=True).stdout.splitlines()]
-    assert sum(bool(signal_tracks(r)) for r in late[WINDOW + 10:]) >= 0.9 * len(late[WINDOW + 10:])
+    assert ReferenceCppNoStationarity().command(clips["walk"], FPS)[-2:] == ["--set", "stationarity_test=false"]
+    late = detect(binary, clips["walk"], *TUNED, "--set", "stationarity_test=false")[WINDOW + 10:]
+    assert sum(bool(signal_tracks(r)) for r in late) >= 0.9 * len(late)
 
 
 def test_ablation_without_ego_motion_loses_the_waver_under_a_shaking_camera(binary, clips):
@@ -132,8 +149,8 @@ def test_same_frames_give_byte_identical_output(binary, clips):
 
 
 @pytest.mark.parametrize("settings", [
-    [], ["--preset", "original"],
-    ["--preset", "arg", "--set", "dbscan_eps=0.08"],  # small eps: many grid cells
+    [], ["--preset", "original"], list(TUNED),
+    ["--preset", "wavebench", "--set", "dbscan_eps=0.05"],  # small fixed eps: many grid cells
 ])
 def test_fast_path_equals_reference_path(binary, clips, settings):
     fast = untimed_stdout(binary, clips["wave"], *settings)
@@ -149,8 +166,8 @@ def test_adapters_speak_the_protocol(binary, clips, tmp_path):
     short.mkdir()
     for path in sorted(clips["wave"].glob("*.png"))[:30]:
         shutil.copy(path, short / path.name)
-    for adapter in (ReferenceCppPaper(), ReferenceCppOriginal(), ReferenceCppNoEgomotion(),
-                    ReferenceCppNoStationarity()):
+    for adapter in (ReferenceCppPaper(), ReferenceCppOriginal(), ReferenceCppWavebench(),
+                    ReferenceCppNoEgomotion(), ReferenceCppNoStationarity()):
         adapter.prepare()
         argv = adapter.command(short, FPS)
         assert argv[0] == str(BINARY)
@@ -163,6 +180,19 @@ def test_adapters_speak_the_protocol(binary, clips, tmp_path):
             assert any(parsed.frames[10:]), f"{adapter.name}: no track on the waving figure"
 
 
+def test_original_adapter_picks_the_library_config_by_frame_width(tmp_path):
+    assert [library_config_for(w) for w in (160, 320, 480, 640, 960, 1920, None)] == [
+        "original", "original", "original_pelican", "original_pelican", "original_ucf_arg",
+        "original_ucf_arg", "original"]
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    (frames / "000000.png").write_bytes(b"not a png")  # unreadable: the next frame decides
+    cv2.imwrite(str(frames / "000001.png"), cv2.UMat(120, 640, cv2.CV_8UC3).get())
+    assert png_width(frames / "000000.png") is None and png_width(frames / "000001.png") == 640
+    argv = ReferenceCppOriginal().command(frames, 30.0)
+    assert argv[argv.index("--preset") + 1] == "original_pelican"
+
+
 def test_video_file_input(binary, clips, tmp_path):
     video = tmp_path / "wave.avi"
     frames = sorted(clips["wave"].glob("*.png"))
@@ -170,7 +200,7 @@ def test_video_file_input(binary, clips, tmp_path):
     for path in frames:
         writer.write(cv2.imread(str(path)))
     writer.release()
-    lines = [json.loads(x) for x in run(binary, "--video", str(video), "--no-timings").stdout.splitlines()]
+    lines = [json.loads(x) for x in run(binary, "--video", str(video), "--no-timings", *TUNED).stdout.splitlines()]
     assert len(lines) == len(frames)
     assert sum(bool(signal_tracks(r)) for r in lines[WINDOW + 10:]) >= 0.8 * len(lines[WINDOW + 10:])
 
@@ -181,7 +211,7 @@ def test_corrupt_frame_mid_stream_is_skipped_and_reported(binary, clips, tmp_pat
     (frames / "000040.png").write_bytes(b"not a png at all")
     data = (frames / "000041.png").read_bytes()
     (frames / "000041.png").write_bytes(data[: len(data) // 3])  # truncated
-    done = run(binary, "--frames", str(frames), "--fps", str(FPS), "--no-timings")
+    done = run(binary, "--frames", str(frames), "--fps", str(FPS), "--no-timings", *TUNED)
     lines = [json.loads(x) for x in done.stdout.splitlines()]
     assert len(lines) == WAVE.frame_count
     assert lines[40] == {"frame": 40, "tracks": [], "skipped": "unreadable frame 000040.png"}
@@ -191,14 +221,32 @@ def test_corrupt_frame_mid_stream_is_skipped_and_reported(binary, clips, tmp_pat
 
 
 def test_motion_estimation_failure_skips_the_frame(binary, clips, tmp_path):
+    """A blank frame: the paper skips the frame that has no corners to track and carries its
+    tracks on; wavebench's plausibility check fails one frame earlier and clears them."""
     frames = tmp_path / "frames"
     shutil.copytree(clips["wave"], frames)
     blank = cv2.imread(str(frames / "000030.png")) * 0 + 128
     cv2.imwrite(str(frames / "000030.png"), blank)
-    lines = detect(binary, frames)
-    assert len(lines) == WAVE.frame_count
-    assert lines[30]["skipped"].startswith("motion estimation failed:") and lines[30]["tracks"] == []
-    assert "skipped" not in lines[33]
+    ids = lambda record: [t["id"] for t in record["tracks"]]
+    paper = detect(binary, frames)
+    assert len(paper) == WAVE.frame_count and "skipped" not in paper[30]
+    assert paper[31]["skipped"] == "motion estimation failed: 0 feature matches, not more than min_matches 10"
+    assert paper[31]["tracks"] == [] and ids(paper[32]) == ids(paper[30]) != []
+    tuned = detect(binary, frames, *TUNED)
+    assert tuned[30]["skipped"].startswith("motion estimation failed:") and tuned[30]["tracks"] == []
+    assert not set(ids(tuned[29])) & {i for r in tuned[32:] for i in ids(r)}, "tracks survived a reset"
+    assert "skipped" not in tuned[33]
+
+
+def test_history_is_a_fixed_frame_count_when_set(binary, clips):
+    """history_frames = 60: decisions from frame 60 at any fps, with fps/60 resolution."""
+    for fps in ("25", "50"):
+        lines = [json.loads(x) for x in run(binary, "--frames", str(clips["wave"]), "--fps", fps, "--no-timings",
+                                            *TUNED, "--set", "history_frames=60").stdout.splitlines()]
+        decided = [r["frame"] for r in lines if any(t["frequency_hz"] is not None for t in r["tracks"])]
+        assert decided and decided[0] >= 60 and decided[0] < WINDOW, fps
+        for t in (t for r in lines for t in r["tracks"] if t["frequency_hz"] is not None):
+            assert t["frequency_hz"] * 60 / float(fps) == pytest.approx(round(t["frequency_hz"] * 60 / float(fps)), abs=1e-3)
 
 
 @pytest.mark.parametrize("args,exit_code,message", [
@@ -207,7 +255,7 @@ def test_motion_estimation_failure_skips_the_frame(binary, clips, tmp_path):
     (["--fps", "fast"], 2, "--fps: must be a number"),
     (["--fps", "nan"], 2, "--fps: must be a number"),
     ([], 2, "--fps is required with --frames"),
-    (["--fps", "25", "--preset", "nope"], 2, "unknown preset 'nope' (known: arg, kth, original, paper, uav)"),
+    (["--fps", "25", "--preset", "nope"], 2, "unknown preset 'nope' (known: " + ", ".join(sorted(PRESETS)) + ")"),
     (["--fps", "25", "--set", "dbscan_eps=wide"], 2, "--set:1: key 'dbscan_eps': expected a finite number"),
     (["--fps", "25", "--set", "kalman_model=jerk"], 2, "key 'kalman_model': must be one of acceleration, velocity"),
 ])
@@ -239,11 +287,24 @@ def test_unreadable_video_and_zero_frames(binary, tmp_path):
 
 def test_config_presets_and_dump(binary, tmp_path):
     presets = run(binary, "--list-presets").stdout.split()
-    assert presets == ["arg", "kth", "original", "paper", "uav"]
+    assert presets == sorted(PRESETS)
     defaults = run(binary, "--dump-config").stdout
     assert run(binary, "--dump-config", "--preset", "paper").stdout == defaults
-    original = dict(line.split(" = ") for line in run(binary, "--dump-config", "--preset", "original").stdout.splitlines())
+    dump = lambda *args: dict(line.split(" = ") for line in run(binary, "--dump-config", *args).stdout.splitlines())
+    paper = dump()
+    assert (paper["fast_threshold"], paper["fast_min_threshold"]) == ("30", "0"), "paper: a fixed FAST threshold"
+    assert paper["cluster_outliers_only"] == paper["cluster_moving_only"] == "false"
+    original = dump("--preset", "original")
     assert original["significance_alpha"] == "0.05" and original["stationarity_test"] == "false"
+    assert (original["max_features"], original["history_frames"], original["dbscan_eps"]) == ("100", "100", "0.2")
+    # Presets built on `original` change only their config's values.
+    pelican, ucf = dump("--preset", "original_pelican"), dump("--preset", "original_ucf_arg")
+    assert {k for k in original if pelican[k] != original[k]} == {"max_features", "history_frames",
+                                                                  "kalman_frame_seconds"}
+    assert (ucf["max_features"], ucf["history_frames"], ucf["dbscan_eps"]) == ("500", "120", "0.04")
+    assert dump("--preset", "original_8bit")["motion_accumulation"] == "8bit_signed"
+    wavebench = dump("--preset", "wavebench")
+    assert wavebench["fast_min_threshold"] == "5" and wavebench["cluster_moving_only"] == "true"
     config = tmp_path / "mine.cfg"
     config.write_text("dbscan_eps = 0.05  # tuned\n")
     mine = run(binary, "--dump-config", "--preset", "arg", "--config", str(config)).stdout
@@ -252,3 +313,7 @@ def test_config_presets_and_dump(binary, tmp_path):
     dump_file = tmp_path / "dump.cfg"
     dump_file.write_text(mine)
     assert run(binary, "--dump-config", "--config", str(dump_file)).stdout == mine
+    # A config can start from a preset.
+    based = tmp_path / "based.cfg"
+    based.write_text("preset = original\nmax_features = 250\n")
+    assert dump("--config", str(based)) == {**original, "max_features": "250"}

@@ -13,11 +13,17 @@ bool within(const cv::Point2d& a, const cv::Point2d& b, double eps, Metric metri
     return dx * dx + dy * dy <= eps * eps;
 }
 
+double distance(const cv::Point2d& a, const cv::Point2d& b, Metric metric) {
+    const double dx = a.x - b.x, dy = a.y - b.y;
+    return metric == Metric::L1 ? std::abs(dx) + std::abs(dy) : std::sqrt(dx * dx + dy * dy);
+}
+
 // Neighbour queries: all points within eps of point i (itself included), in no set order.
 class NeighbourIndex {
 public:
+    // Cells are at least eps wide (and never 0 wide, for eps = 0 from identical points).
     NeighbourIndex(const std::vector<cv::Point2d>& pts, const DbscanOptions& opt)
-        : pts_(pts), opt_(opt) {
+        : pts_(pts), opt_(opt), cell_(std::max(opt.eps, 1e-12)) {
         if (!opt.use_grid || pts.empty()) return;
         min_x_ = min_y_ = 1e300;
         for (const auto& p : pts) {
@@ -35,7 +41,7 @@ public:
                 if (within(p, pts_[j], opt_.eps, opt_.metric)) out.push_back(j);
             return;
         }
-        // Cells are eps wide, so every neighbour lies in the 3x3 block around p's cell.
+        // Cells are >= eps wide, so every neighbour lies in the 3x3 block around p's cell.
         const cv::Point2i c = cell_of(p);
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
@@ -48,8 +54,8 @@ public:
 
 private:
     cv::Point2i cell_of(const cv::Point2d& p) const {
-        return {static_cast<int>(std::floor((p.x - min_x_) / opt_.eps)),
-                static_cast<int>(std::floor((p.y - min_y_) / opt_.eps))};
+        return {static_cast<int>(std::floor((p.x - min_x_) / cell_)),
+                static_cast<int>(std::floor((p.y - min_y_) / cell_))};
     }
     static long long key(const cv::Point2i& c) {
         return (static_cast<long long>(c.y) << 32) ^ static_cast<unsigned int>(c.x);
@@ -57,11 +63,24 @@ private:
 
     const std::vector<cv::Point2d>& pts_;
     DbscanOptions opt_;
+    double cell_;
     double min_x_ = 0, min_y_ = 0;
     std::unordered_map<long long, std::vector<int>> cells_;
 };
 
 }  // namespace
+
+double rescaled_eps(const std::vector<cv::Point2d>& points, double eps, Metric metric) {
+    if (points.size() < 2) return eps;
+    double d_min = 1e300, d_max = 0;
+    for (size_t i = 0; i < points.size(); ++i)
+        for (size_t j = i + 1; j < points.size(); ++j) {
+            const double d = distance(points[i], points[j], metric);
+            d_min = std::min(d_min, d);
+            d_max = std::max(d_max, d);
+        }
+    return (d_max - d_min) * eps + d_min;
+}
 
 std::vector<int> dbscan(const std::vector<cv::Point2d>& points, const DbscanOptions& options) {
     constexpr int kUnvisited = -2, kQueued = -3;

@@ -16,6 +16,11 @@ struct DbscanOptions {
 
 constexpr int kNoise = -1;
 
+// The library's per-frame epsilon: eps_eff = (d_max - d_min) * eps + d_min, where d_min and
+// d_max are the smallest and largest distance between two different points (i < j) under
+// `metric`. Fewer than 2 points: eps unchanged.
+double rescaled_eps(const std::vector<cv::Point2d>& points, double eps, Metric metric);
+
 // Cluster label per point: kNoise or 0..k-1. Clusters are numbered by their lowest-index
 // core point and grown one at a time, so a border point joins the lowest-numbered cluster
 // whose core reaches it: the labels depend on the points' order, never on the order a

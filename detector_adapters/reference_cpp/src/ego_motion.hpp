@@ -21,9 +21,10 @@ struct EgoMotion {
 class EgoMotionEstimator {
 public:
     explicit EgoMotionEstimator(const Params& params) : params_(params) {}
-    // Empty with `failure` set when there are too few matches, too few inliers (fewer than
-    // min_matches after pruning), no homography, a degenerate one, or one that moves a
-    // corner of the `frame` by more than homography_max_shift of its diagonal.
+    // Empty with `failure` set when the matches do not exceed min_matches, when there is no
+    // homography or a degenerate one (not invertible), and, when those tests are on, when
+    // fewer than homography_min_inliers survive the pruning or a corner of the `frame`
+    // moves by more than homography_max_shift of its diagonal.
     std::optional<EgoMotion> estimate(const FeatureMatches& matches, cv::Size frame, std::string& failure) const;
 
 private:

@@ -16,15 +16,16 @@ void FeatureTracker::reset() {
 }
 
 std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) const {
-    // Low-texture frames (grass, sky) give few corners at the starting threshold: halve
-    // it until there are max_features / 2 corners or the floor is reached.
+    // fast_min_threshold = 0: one pass at fast_threshold. Otherwise low-texture frames
+    // (grass, sky) get the threshold halved until there are max_features / 2 corners or
+    // the floor is reached.
     std::vector<cv::KeyPoint> keypoints;
     int threshold = params_.fast_threshold;
     while (true) {
         keypoints.clear();
         cv::FAST(grey, keypoints, threshold, true);
-        if (2 * static_cast<int>(keypoints.size()) >= params_.max_features || threshold <= params_.fast_min_threshold)
-            break;
+        const bool enough = 2 * static_cast<int>(keypoints.size()) >= params_.max_features;
+        if (params_.fast_min_threshold == 0 || enough || threshold <= params_.fast_min_threshold) break;
         threshold = std::max(params_.fast_min_threshold, threshold / 2);
     }
     // Strongest first; ties broken by position, a total order, so selecting the best

@@ -39,11 +39,23 @@ void MotionImage::update(const cv::Mat& grey_t, const cv::Mat& grey_prev, const 
         sum_ = cv::Mat::zeros(diff.size(), CV_16U);
         for (const auto& d : history_) cv::add(sum_, d, sum_, cv::noArray(), CV_16U);
     }
-    sum_.convertTo(motion_, CV_8U, 1.0 / static_cast<double>(history_.size()));
+    mean_of_history();
     if (params_.motion_blur_ksize > 1)
         cv::blur(motion_, motion_, cv::Size(params_.motion_blur_ksize, params_.motion_blur_ksize));
-    if (params_.motion_cap < 255) cv::min(motion_, params_.motion_cap, motion_);
     if (use_integral_) cv::integral(motion_, integral_, CV_32S);
+}
+
+void MotionImage::mean_of_history() {
+    const double scale = 1.0 / static_cast<double>(history_.size());
+    if (params_.motion_accumulation == "16bit") {
+        sum_.convertTo(motion_, CV_8U, scale);
+        return;
+    }
+    // 8bit_signed: the library accumulated into CV_8S, so the sum saturates at 127. The
+    // diffs are non-negative, so clamping the exact sum once equals saturating every add.
+    cv::Mat saturated;
+    cv::min(sum_, 127, saturated);
+    saturated.convertTo(motion_, CV_8U, scale);
 }
 
 double MotionImage::at(const cv::Point2d& p) const {

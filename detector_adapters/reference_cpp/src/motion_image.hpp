@@ -1,6 +1,7 @@
 // Stage 4: the camera-independent inter-frame motion image D^t. I^t is warped into frame
 // t-1 by T_t^{t-1}, so D^t is indexed by frame t-1 pixels: D^t = lowpass(threshold(
-// |I*^t - I^{t-1}|)), zero where the warped frame has no data.
+// |I*^t - I^{t-1}|)), zero where the warped frame has no data. The low-pass is the mean of
+// the last K thresholded diffs (not re-registered), then an optional box blur; D is CV_8U.
 #pragma once
 #include <deque>
 #include <opencv2/core.hpp>
@@ -26,6 +27,9 @@ public:
     double mean_in(const Box& box_prev) const;
 
 private:
+    // motion_ = the sum of history_ / its length (saturated first for 8bit_signed).
+    void mean_of_history();
+
     const Params& params_;
     bool use_integral_;
     std::deque<cv::Mat> history_;  // thresholded diffs, newest last

@@ -116,8 +116,9 @@ void require(bool condition, const string& origin, const string& key, const stri
 }  // namespace
 
 void Params::validate(const string& where) const {
-    require_one_of(where, "dbscan_normalise", dbscan_normalise, {"image", "minmax"});
-    require_one_of(where, "dbscan_metric", dbscan_metric, {"l2", "l1"});
+    require_one_of(where, "motion_accumulation", motion_accumulation, {"16bit", "8bit_signed"});
+    require_one_of(where, "dbscan_normalise", dbscan_normalise, {"minmax", "image"});
+    require_one_of(where, "dbscan_metric", dbscan_metric, {"l1", "l2"});
     require_one_of(where, "box_size_test", box_size_test, {"area", "sides"});
     require_one_of(where, "kalman_model", kalman_model, {"acceleration", "velocity"});
     require_one_of(where, "kalman_anchor", kalman_anchor, {"centre", "top_left"});
@@ -126,19 +127,23 @@ void Params::validate(const string& where) const {
     require_one_of(where, "spectrum", spectrum, {"power", "magnitude"});
     require_one_of(where, "significance_test", significance_test, {"fisher", "exp_approx"});
     require(max_features >= 4, where, "max_features", "must be >= 4");
-    require(fast_min_threshold >= 1 && fast_min_threshold <= fast_threshold, where, "fast_min_threshold",
-            "must be in [1, fast_threshold]");
+    require(fast_threshold >= 1, where, "fast_threshold", "must be >= 1");
+    require(fast_min_threshold >= 0 && fast_min_threshold <= fast_threshold, where, "fast_min_threshold",
+            "must be 0 (fixed threshold) or in [1, fast_threshold]");
     require(min_matches >= 4, where, "min_matches", "must be >= 4 (a homography needs 4 matches)");
     require(lk_window >= 3, where, "lk_window", "must be >= 3");
     require(lk_levels >= 0, where, "lk_levels", "must be >= 0");
+    require(homography_min_inliers >= 0, where, "homography_min_inliers", "must be >= 0");
+    require(homography_max_shift >= 0, where, "homography_max_shift", "must be >= 0 (0 = no test)");
     require(motion_lowpass_frames >= 1, where, "motion_lowpass_frames", "must be >= 1");
     require(motion_blur_ksize >= 0, where, "motion_blur_ksize", "must be >= 0");
-    require(motion_cap >= 0 && motion_cap <= 255, where, "motion_cap", "must be in [0, 255]");
-    require(homography_max_shift > 0, where, "homography_max_shift", "must be > 0");
     require(dbscan_eps > 0, where, "dbscan_eps", "must be > 0");
     require(dbscan_min_points >= 1, where, "dbscan_min_points", "must be >= 1");
+    require(kalman_frame_seconds >= 0, where, "kalman_frame_seconds", "must be >= 0 (0 = 1/fps)");
     require(track_timeout_frames >= 0, where, "track_timeout_frames", "must be >= 0");
     require(window_seconds > 0, where, "window_seconds", "must be > 0");
+    require(history_frames == 0 || history_frames >= 8, where, "history_frames",
+            "must be 0 (use window_seconds) or >= 8");
     require(significance_alpha > 0 && significance_alpha < 1, where, "significance_alpha",
             "must be in (0, 1)");
     require(band_min_hz < band_max_hz, where, "band_min_hz", "must be < band_max_hz");
@@ -152,7 +157,34 @@ string Params::dump() const {
     return out;
 }
 
-void apply_config_text(Params& params, const string& text, const string& origin) {
+namespace {
+
+constexpr int kMaxPresetNesting = 8;
+
+const EmbeddedPreset* find_preset(const string& name) {
+    for (const auto& preset : embedded_presets())
+        if (preset.name == name) return &preset;
+    return nullptr;
+}
+
+string preset_list() {
+    string list;
+    for (const auto& n : preset_names()) list += (list.empty() ? "" : ", ") + n;
+    return list;
+}
+
+void apply_text(Params& params, const string& text, const string& origin, int depth);
+
+// A `preset = NAME` line: that preset's lines apply at this point of the text.
+void apply_included_preset(Params& params, const string& name, const string& origin, int line, int depth) {
+    const EmbeddedPreset* preset = find_preset(name);
+    if (!preset) fail(origin, line, "preset", "unknown preset '" + name + "' (known: " + preset_list() + ")");
+    if (depth >= kMaxPresetNesting)
+        fail(origin, line, "preset", "presets nested more than " + std::to_string(kMaxPresetNesting) + " deep");
+    apply_text(params, preset->text, "preset:" + name, depth + 1);
+}
+
+void apply_text(Params& params, const string& text, const string& origin, int depth) {
     std::istringstream in(text);
     string raw;
     int line = 0;
@@ -166,10 +198,17 @@ void apply_config_text(Params& params, const string& text, const string& origin)
                               content + "'");
         const string key = trim(content.substr(0, eq));
         const string value = trim(content.substr(eq + 1));
-        if (!set_key(params, key, value, origin, line))
-            fail(origin, line, key, "unknown key (known keys: " + known_keys() + ")");
+        if (key == "preset") apply_included_preset(params, value, origin, line, depth);
+        else if (!set_key(params, key, value, origin, line))
+            fail(origin, line, key, "unknown key (known keys: " + known_keys() + ", or preset)");
     }
     params.validate(origin);
+}
+
+}  // namespace
+
+void apply_config_text(Params& params, const string& text, const string& origin) {
+    apply_text(params, text, origin, 0);
 }
 
 void apply_config_file(Params& params, const string& path) {
@@ -181,11 +220,9 @@ void apply_config_file(Params& params, const string& path) {
 }
 
 void apply_preset(Params& params, const string& name) {
-    for (const auto& preset : embedded_presets())
-        if (preset.name == name) return apply_config_text(params, preset.text, "preset:" + name);
-    string list;
-    for (const auto& n : preset_names()) list += (list.empty() ? "" : ", ") + n;
-    throw ConfigError("--preset: unknown preset '" + name + "' (known: " + list + ")");
+    const EmbeddedPreset* preset = find_preset(name);
+    if (!preset) throw ConfigError("--preset: unknown preset '" + name + "' (known: " + preset_list() + ")");
+    apply_text(params, preset->text, "preset:" + name, 1);
 }
 
 void apply_setting(Params& params, const string& assignment) {

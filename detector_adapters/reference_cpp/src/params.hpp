@@ -25,8 +25,9 @@ struct ConfigError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// Applies "key = value" lines (# comments, blank lines allowed) onto `params`.
-// `origin` names the text in errors (a file path or "preset:NAME").
+// Applies "key = value" lines (# comments, blank lines allowed) onto `params`; a line
+// `preset = NAME` applies that preset's lines at that point (so a preset can build on
+// another). `origin` names the text in errors (a file path or "preset:NAME").
 void apply_config_text(Params& params, const std::string& text, const std::string& origin);
 void apply_config_file(Params& params, const std::string& path);
 void apply_preset(Params& params, const std::string& name);

@@ -34,7 +34,9 @@ private:
     double last_;
 };
 
+// N: a fixed frame count (history_frames, the library) or window_seconds at this fps (the paper).
 int window_for(const Params& p, double fps) {
+    if (p.history_frames > 0) return p.history_frames;
     return std::max(8, static_cast<int>(std::lround(p.window_seconds * fps)));
 }
 
@@ -57,6 +59,7 @@ void Pipeline::reset_history() {
     tracks_.clear();
     ring_.clear();
     motion_image_.reset();
+    tracked_index_.reset();
 }
 
 FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
@@ -71,7 +74,6 @@ FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
     out.times.features = clock.lap();
 
     const bool first = !prev_index_.has_value();
-    const double dt = first ? 0.0 : (index - *prev_index_) / fps_;
     cv::Mat prev_grey = prev_grey_;
     prev_grey_ = grey;
     prev_index_ = index;
@@ -84,8 +86,10 @@ FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
     const std::optional<EgoMotion> motion = ego_motion_.estimate(matches, grey.size(), failure);
     out.times.homography = clock.lap();
     if (!motion) {
-        // The chain of camera motions is broken: tracks and histories cannot be carried over.
-        reset_history();
+        // The rest of the pipeline does not run for this frame. Without a reset, the next
+        // frame's T (to this frame) stands for the motion since the last processed frame,
+        // i.e. this frame's own motion counts as the identity.
+        if (params_.failure_resets_tracks) reset_history();
         out.skipped = failure;
         out.times.total = out.times.preprocess + out.times.features + out.times.homography;
         return out;
@@ -98,7 +102,11 @@ FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
     const std::vector<Observation> observations = salient_.detect(matches, *motion, motion_image_, grey.size());
     out.times.salient = clock.lap();
 
+    // The tracks move by the time since they were last updated (skipped frames included).
+    const double per_frame = params_.kalman_frame_seconds > 0 ? params_.kalman_frame_seconds : 1.0 / fps_;
+    const double dt = tracked_index_ ? (index - *tracked_index_) * per_frame : 0.0;
     tracks_.update(observations, motion->t_to_prev, dt, motion_image_);
+    tracked_index_ = index;
     out.times.tracking = clock.lap();
 
     for (const auto& track : tracks_.tracks())

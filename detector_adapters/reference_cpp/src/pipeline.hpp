@@ -1,5 +1,7 @@
 // The detector of Fig. 2: one object owning one instance of every stage, fed frames in
-// order. Time advances by (frame index difference) / fps, never by the wall clock.
+// order. Time advances by (frame index difference) / fps, never by the wall clock. N (the
+// window, the homography ring and each track's history) is history_frames when set, else
+// round(window_seconds * fps).
 #pragma once
 #include <optional>
 #include <string>
@@ -60,7 +62,8 @@ private:
     GestureClassifier classifier_;
     HomographyRing ring_;
     cv::Mat prev_grey_;
-    std::optional<int> prev_index_;
+    std::optional<int> prev_index_;     // the previous input frame
+    std::optional<int> tracked_index_;  // the last frame that ran the tracking stage
 };
 
 }  // namespace refdet

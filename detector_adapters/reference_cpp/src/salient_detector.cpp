@@ -1,6 +1,7 @@
 #include "salient_detector.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "dbscan.hpp"
 
@@ -41,39 +42,63 @@ bool SalientDetector::keep(const Box& b, double mean_motion) const {
            area <= static_cast<double>(params_.box_max_w) * params_.box_max_h;
 }
 
+bool SalientDetector::moving(const cv::Point2f& p, const EgoMotion& motion, const MotionImage& d) const {
+    return d.at(apply_homography(motion.t_to_prev, cv::Point2d(p.x, p.y))) >= params_.member_min_motion;
+}
+
+std::vector<cv::Point2f> SalientDetector::candidates(const FeatureMatches& matches, const EgoMotion& motion,
+                                                     const MotionImage& d) const {
+    std::vector<cv::Point2f> points;
+    for (size_t i = 0; i < matches.cur.size(); ++i) {
+        if (params_.cluster_outliers_only && motion.inlier[i]) continue;
+        if (params_.cluster_moving_only && !moving(matches.cur[i], motion, d)) continue;
+        points.push_back(matches.cur[i]);
+    }
+    return points;
+}
+
+std::vector<int> SalientDetector::cluster(const std::vector<cv::Point2f>& points, cv::Size frame) const {
+    const std::vector<cv::Point2d> normalised_points = normalised(points, frame);
+    DbscanOptions options;
+    options.metric = params_.dbscan_metric == "l1" ? Metric::L1 : Metric::L2;
+    options.eps = params_.dbscan_eps_rescale ? rescaled_eps(normalised_points, params_.dbscan_eps, options.metric)
+                                             : params_.dbscan_eps;
+    options.min_points = params_.dbscan_min_points;
+    options.use_grid = !brute_force_;
+    return dbscan(normalised_points, options);
+}
+
+std::optional<Observation> SalientDetector::observe(const Box& members, const EgoMotion& motion,
+                                                    const MotionImage& d, cv::Size frame) const {
+    const double mean_motion = d.mean_in(apply_homography(motion.t_to_prev, members));
+    if (!keep(members, mean_motion)) return std::nullopt;
+    const double grow_w = members.width() * params_.box_inflate_w / 2;
+    const double grow_h = members.height() * params_.box_inflate_h / 2;
+    const Box b{std::max(0.0, members.x0 - grow_w), std::max(0.0, members.y0 - grow_h),
+                std::min<double>(frame.width, members.x1 + grow_w), std::min<double>(frame.height, members.y1 + grow_h)};
+    return Observation{b, mean_motion};
+}
+
 std::vector<Observation> SalientDetector::detect(const FeatureMatches& matches, const EgoMotion& motion,
                                                  const MotionImage& d, cv::Size frame) const {
-    std::vector<cv::Point2f> points;
-    for (size_t i = 0; i < matches.cur.size(); ++i)
-        if (!params_.cluster_outliers_only || !motion.inlier[i]) points.push_back(matches.cur[i]);
-
-    DbscanOptions options;
-    options.eps = params_.dbscan_eps;
-    options.min_points = params_.dbscan_min_points;
-    options.metric = params_.dbscan_metric == "l1" ? Metric::L1 : Metric::L2;
-    options.use_grid = !brute_force_;
-    const std::vector<int> label = dbscan(normalised(points, frame), options);
+    const std::vector<cv::Point2f> points = candidates(matches, motion, d);
+    const std::vector<int> label = cluster(points, frame);
     const int clusters = label.empty() ? 0 : *std::max_element(label.begin(), label.end()) + 1;
 
     std::vector<Box> boxes(clusters, Box{1e300, 1e300, -1e300, -1e300});
     std::vector<int> members(clusters, 0);
     for (size_t i = 0; i < points.size(); ++i) {
-        if (label[i] == kNoise) continue;
-        const cv::Point2d p(points[i].x, points[i].y);
-        if (d.at(apply_homography(motion.t_to_prev, p)) <= params_.member_min_motion) continue;
+        if (label[i] == kNoise || !moving(points[i], motion, d)) continue;
+        // The box covers the members' whole pixels: [floor(min), floor(max) + 1).
+        const double x = std::floor(points[i].x), y = std::floor(points[i].y);
         Box& b = boxes[label[i]];
-        b = {std::min(b.x0, p.x), std::min(b.y0, p.y), std::max(b.x1, p.x), std::max(b.y1, p.y)};
+        b = {std::min(b.x0, x), std::min(b.y0, y), std::max(b.x1, x + 1), std::max(b.y1, y + 1)};
         ++members[label[i]];
     }
     std::vector<Observation> out;
     for (int c = 0; c < clusters; ++c) {
         if (members[c] == 0) continue;
-        Box b = boxes[c];
-        const double grow_w = b.width() * params_.box_inflate_w / 2, grow_h = b.height() * params_.box_inflate_h / 2;
-        b = {std::max(0.0, b.x0 - grow_w), std::max(0.0, b.y0 - grow_h),
-             std::min<double>(frame.width, b.x1 + grow_w), std::min<double>(frame.height, b.y1 + grow_h)};
-        const double mean_motion = d.mean_in(apply_homography(motion.t_to_prev, b));
-        if (keep(b, mean_motion)) out.push_back({b, mean_motion});
+        if (const auto observation = observe(boxes[c], motion, d, frame)) out.push_back(*observation);
     }
     return out;
 }

@@ -1,7 +1,10 @@
 // Stage 5: salient moving objects. DBSCAN over the tracked feature points (frame t), then
-// per cluster: drop members without motion in D^t, fit an axis-aligned box, prune by size
-// and by the mean motion per pixel D_avg (Eq. 1).
+// per cluster: drop members with D^t < member_min_motion, fit the axis-aligned box that
+// covers the rest's pixels ([floor(min), floor(max) + 1)), prune it by size and by its mean
+// motion per pixel D_avg (Eq. 1), and only then inflate the kept box (box_inflate_w/h).
+// D^t is read at a point mapped into frame t-1.
 #pragma once
+#include <optional>
 #include <vector>
 
 #include "ego_motion.hpp"
@@ -24,8 +27,18 @@ public:
     std::vector<Observation> detect(const FeatureMatches& matches, const EgoMotion& motion,
                                     const MotionImage& d, cv::Size frame) const;
 
+    // The observation for a cluster whose kept members span `members` (frame t pixels):
+    // the size and D_avg tests on that box, then the inflation; empty when rejected.
+    std::optional<Observation> observe(const Box& members, const EgoMotion& motion, const MotionImage& d,
+                                       cv::Size frame) const;
+
 private:
+    // The points DBSCAN sees: all tracked features, or only outliers / moving ones.
+    std::vector<cv::Point2f> candidates(const FeatureMatches& matches, const EgoMotion& motion,
+                                        const MotionImage& d) const;
+    std::vector<int> cluster(const std::vector<cv::Point2f>& points, cv::Size frame) const;
     std::vector<cv::Point2d> normalised(const std::vector<cv::Point2f>& pts, cv::Size frame) const;
+    bool moving(const cv::Point2f& p_t, const EgoMotion& motion, const MotionImage& d) const;
     bool keep(const Box& box, double mean_motion) const;
 
     const Params& params_;

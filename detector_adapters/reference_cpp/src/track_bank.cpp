@@ -48,7 +48,7 @@ Track TrackBank::make_track(const Box& box) {
     t.filter.statePost.at<double>(1) = z.at<double>(1);
     t.filter.statePost.at<double>(size_index_) = z.at<double>(2);
     t.filter.statePost.at<double>(size_index_ + 1) = z.at<double>(3);
-    t.last_observed = box;
+    t.last_box = box;
     return t;
 }
 
@@ -81,7 +81,7 @@ void TrackBank::warp_and_predict(Track& track, const cv::Matx33d& prev_to_t, dou
 std::vector<std::vector<double>> TrackBank::costs(const std::vector<Observation>& observations) const {
     std::vector<std::vector<double>> cost(tracks_.size(), std::vector<double>(observations.size()));
     for (size_t r = 0; r < tracks_.size(); ++r) {
-        const Box reference = params_.assign_to == "prediction" ? box_of(tracks_[r]) : tracks_[r].last_observed;
+        const Box reference = params_.assign_to == "prediction" ? box_of(tracks_[r]) : tracks_[r].last_box;
         for (size_t c = 0; c < observations.size(); ++c) {
             const cv::Point2d d = reference.centre() - observations[c].box.centre();
             double value = params_.assign_cost_offset + std::sqrt(d.x * d.x + d.y * d.y);
@@ -92,11 +92,7 @@ std::vector<std::vector<double>> TrackBank::costs(const std::vector<Observation>
     return cost;
 }
 
-void TrackBank::update(const std::vector<Observation>& observations, const cv::Matx33d& t_to_prev,
-                       double dt, const MotionImage& d) {
-    const cv::Matx33d prev_to_t = t_to_prev.inv();
-    for (auto& track : tracks_) warp_and_predict(track, prev_to_t, dt);
-
+std::vector<char> TrackBank::assign(const std::vector<Observation>& observations) {
     const auto cost = costs(observations);
     std::vector<std::vector<double>> gated = cost;
     const double blocked = 1e9;  // pairs at or above the gate: never preferred over free rows
@@ -110,22 +106,34 @@ void TrackBank::update(const std::vector<Observation>& observations, const cv::M
         const int c = match[r];
         if (c >= 0 && cost[r][c] < params_.assign_max_cost) {
             tracks_[r].filter.correct(measurement(observations[c].box));
-            tracks_[r].last_observed = observations[c].box;
             tracks_[r].misses = 0;
             observation_used[c] = 1;
         } else {
             ++tracks_[r].misses;
         }
     }
+    return observation_used;
+}
+
+void TrackBank::delete_stale() {
     std::vector<Track> kept;
     for (auto& track : tracks_)
         if (track.misses <= params_.track_timeout_frames) kept.push_back(std::move(track));
     tracks_ = std::move(kept);
+}
+
+void TrackBank::update(const std::vector<Observation>& observations, const cv::Matx33d& t_to_prev,
+                       double dt, const MotionImage& d) {
+    const cv::Matx33d prev_to_t = t_to_prev.inv();
+    for (auto& track : tracks_) warp_and_predict(track, prev_to_t, dt);
+    const std::vector<char> observation_used = assign(observations);
+    if (params_.timeout_every_frame || !observations.empty()) delete_stale();
     for (size_t c = 0; c < observations.size(); ++c)
         if (!observation_used[c]) tracks_.push_back(make_track(observations[c].box));
 
     for (auto& track : tracks_) {
         const Box box = box_of(track);
+        track.last_box = box;
         track.signal.push_back(d.mean_in(apply_homography(t_to_prev, box)));
         track.centres.push_back(box.centre());
         while (static_cast<int>(track.signal.size()) > window_) track.signal.pop_front();

@@ -1,7 +1,8 @@
 // Stage 6: a bank of Kalman filters, one per tracked object, in current-frame pixels.
 // Before each prediction a track's state is moved from frame t-1 into frame t by the
 // inverse camera motion (T_t^{t-1})^{-1}; observations are assigned by the Hungarian
-// algorithm; tracks unmatched for longer than the timeout are deleted. Each track keeps
+// algorithm; tracks unmatched for longer than the timeout are deleted (with
+// timeout_every_frame = false only on frames that have observations). Each track keeps
 // its last N mean-motion samples (Eq. 1) and box centres for the periodicity stage.
 #pragma once
 #include <deque>
@@ -19,7 +20,7 @@ struct Track {
     int id = 0;
     cv::KalmanFilter filter;
     int misses = 0;                  // consecutive frames without an observation
-    Box last_observed;               // frame of the observation (never re-warped)
+    Box last_box;                    // box_of() after the last update, in that frame's pixels (never re-warped)
     std::deque<double> signal;       // D_avg of the track's box, oldest first
     std::deque<cv::Point2d> centres; // box centre in its own frame's pixels, oldest first
 };
@@ -35,6 +36,9 @@ public:
     Box box_of(const Track& track) const;  // from the filter's current state
 
 private:
+    // Matches observations to tracks and corrects the matched ones; true = observation used.
+    std::vector<char> assign(const std::vector<Observation>& observations);
+    void delete_stale();  // tracks unmatched for more than track_timeout_frames
     void warp_and_predict(Track& track, const cv::Matx33d& prev_to_t, double dt) const;
     std::vector<std::vector<double>> costs(const std::vector<Observation>& observations) const;
     Track make_track(const Box& box);

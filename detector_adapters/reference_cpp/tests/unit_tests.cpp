@@ -1,7 +1,9 @@
 // Unit tests of the pipeline's building blocks against known answers: DBSCAN (a
-// hand-made layout, and grid index == brute force), the assignment (hand-made matrices,
-// and == exhaustive search), the significance test (closed forms) and the homography
-// chain (composition and LMedS estimation with outliers). Exit status 0 = all passed.
+// hand-made layout, grid index == brute force, the library's per-frame eps), the
+// assignment (hand-made matrices, and == exhaustive search), the significance test
+// (closed forms), the homography chain (composition and LMedS estimation with outliers),
+// the box tests before inflation, the motion sum's saturation, the FAST threshold, the
+// window length, the track timeout and the presets. Exit status 0 = all passed.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -11,12 +13,20 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+
 #include "dbscan.hpp"
 #include "ego_motion.hpp"
+#include "feature_tracker.hpp"
 #include "geometry.hpp"
 #include "hungarian.hpp"
+#include "motion_image.hpp"
 #include "params.hpp"
 #include "periodicity.hpp"
+#include "pipeline.hpp"
+#include "salient_detector.hpp"
+#include "track_bank.hpp"
 
 using namespace refdet;
 
@@ -196,6 +206,7 @@ void test_homography_chain() {
 
     // Estimation: matches from a known T with noise and 30 % gross outliers.
     Params params;
+    params.homography_max_shift = 0.25;  // our plausibility check (wavebench); off in the paper
     EgoMotionEstimator estimator(params);
     cv::RNG rng(99);
     FeatureMatches m;
@@ -228,12 +239,19 @@ void test_homography_chain() {
     check(!estimator.estimate(jump, cv::Size(640, 480), failure).has_value() &&
               failure.find("moves a frame corner by more than 0.25 of the diagonal") != std::string::npos,
           "implausible homography fails with a reason");
+    const Params paper;
+    check(EgoMotionEstimator(paper).estimate(jump, cv::Size(640, 480), failure).has_value(),
+          "the paper has no plausibility check: the same motion is accepted");
 
     FeatureMatches few;
-    few.cur.assign(m.cur.begin(), m.cur.begin() + 9);
-    few.prev.assign(m.prev.begin(), m.prev.begin() + 9);
-    check(!estimator.estimate(few, cv::Size(640, 480), failure).has_value() && failure.find("9 feature matches") != std::string::npos,
-          "too few matches fail with a reason");
+    few.cur.assign(m.cur.begin(), m.cur.begin() + 10);
+    few.prev.assign(m.prev.begin(), m.prev.begin() + 10);
+    check(!estimator.estimate(few, cv::Size(640, 480), failure).has_value() &&
+              failure.find("10 feature matches, not more than min_matches 10") != std::string::npos,
+          "matches must exceed min_matches (paper): 10 fail with a reason");
+    few.cur.push_back(m.cur[10]);
+    few.prev.push_back(m.prev[10]);
+    check(estimator.estimate(few, cv::Size(640, 480), failure).has_value(), "11 matches exceed min_matches 10");
 }
 
 void test_config_errors() {
@@ -257,6 +275,160 @@ void test_config_errors() {
     check(q.dbscan_eps == 0.03, "value with trailing comment");
 }
 
+
+void test_rescaled_eps() {
+    // L1 distances 1, 1, 2: eps_eff = (2 - 1) * 0.2 + 1 = 1.2. L2: 1, 1, sqrt(2).
+    const std::vector<cv::Point2d> tri = {{0, 0}, {1, 0}, {0, 1}};
+    check(std::abs(rescaled_eps(tri, 0.2, Metric::L1) - 1.2) < 1e-12, "rescaled eps, L1 known answer");
+    check(std::abs(rescaled_eps(tri, 0.2, Metric::L2) - (1 + 0.2 * (std::sqrt(2.0) - 1))) < 1e-12,
+          "rescaled eps, L2 known answer");
+    check(rescaled_eps({{3, 4}}, 0.2, Metric::L1) == 0.2, "rescaled eps, one point: unchanged");
+    // Relative to the spread: the same layout 10x larger gets a 10x larger eps, so the same
+    // labels; a fixed eps would not.
+    std::vector<cv::Point2d> pts, big;
+    for (int i = 0; i < 5; ++i) pts.emplace_back(0.01 * i, 0);      // a tight group
+    for (int i = 0; i < 5; ++i) pts.emplace_back(1 + 0.01 * i, 1);  // and another
+    for (const auto& p : pts) big.emplace_back(10 * p.x, 10 * p.y);
+    check(std::abs(rescaled_eps(big, 0.2, Metric::L1) - 10 * rescaled_eps(pts, 0.2, Metric::L1)) < 1e-9,
+          "rescaled eps scales with the points");
+    DbscanOptions o;
+    o.metric = Metric::L1;
+    o.min_points = 3;
+    o.eps = rescaled_eps(pts, 0.2, Metric::L1);
+    const auto small_labels = dbscan(pts, o);
+    o.eps = rescaled_eps(big, 0.2, Metric::L1);
+    check(dbscan(big, o) == small_labels && small_labels == std::vector<int>({0, 0, 0, 0, 0, 1, 1, 1, 1, 1}),
+          "rescaled eps: two groups at either scale");
+    o.eps = 0.05;  // fixed: clusters the small layout, not the same layout 10x larger
+    check(dbscan(pts, o) == small_labels && dbscan(big, o) == std::vector<int>(10, kNoise),
+          "fixed eps: two groups, then all noise at 10x");
+}
+
+// A 320x240 motion image D = 200 inside x in [40, 160), y in [30, 210), 0 elsewhere.
+void make_block_motion(MotionImage& d) {
+    const cv::Mat prev = cv::Mat::zeros(240, 320, CV_8U);
+    cv::Mat cur = prev.clone();
+    cur(cv::Rect(40, 30, 120, 180)).setTo(200);
+    d.update(cur, prev, cv::Matx33d::eye());
+}
+
+void test_box_tests_before_inflation() {
+    Params p;  // the library's ROI rules
+    p.box_size_test = "sides";
+    p.box_inflate_w = 0.75;
+    p.box_inflate_h = 0.5;
+    MotionImage d(p, true);
+    make_block_motion(d);
+    check(d.mean_in(Box{40, 30, 160, 210}) == 200.0, "block motion image");
+    const SalientDetector salient(p, false);
+    const EgoMotion still;
+    const cv::Size frame(320, 240);
+    // 4 px wide: rejected, although the inflated box (7 px) would pass.
+    check(!salient.observe(Box{50, 40, 54, 60}, still, d, frame), "too narrow before inflation: rejected");
+    // 95x150 passes; inflated it is 166 px wide (then clipped to the frame): still kept.
+    const auto wide = salient.observe(Box{50, 40, 145, 190}, still, d, frame);
+    check(wide.has_value() && wide->box.x1 - wide->box.x0 > 100, "fits before inflation: kept and inflated");
+    // 30x50 inside the block: inflated by 75 % / 50 %, centred; D_avg of the box as fitted.
+    p.box_min_mean_motion = 150;  // the inflated box's mean (76) would fail it
+    const auto kept = salient.observe(Box{45, 35, 75, 85}, still, d, frame);
+    check(kept.has_value() && kept->mean_motion == 200.0, "mean motion tested on the box before inflation");
+    check(kept && std::abs(kept->box.x0 - 33.75) < 1e-9 && std::abs(kept->box.x1 - 86.25) < 1e-9 &&
+              std::abs(kept->box.y0 - 22.5) < 1e-9 && std::abs(kept->box.y1 - 97.5) < 1e-9,
+          "inflated 75 % in width, 50 % in height, centred");
+    p.box_min_mean_motion = 0.01;
+    p.box_size_test = "area";  // the paper's reading: 4x20 = 80 px >= 5x10
+    check(salient.observe(Box{50, 40, 54, 60}, still, d, frame).has_value(), "area test keeps 4x20");
+}
+
+void test_motion_sum_saturation() {
+    // Three diffs of 100: the mean is 100 with a 16-bit sum; the library's CV_8S sum
+    // saturates at 127, so D = round(127 / 3) = 42.
+    for (const char* mode : {"16bit", "8bit_signed"}) {
+        Params p;
+        p.motion_accumulation = mode;
+        MotionImage d(p, true);
+        const cv::Mat prev = cv::Mat::zeros(60, 80, CV_8U);
+        cv::Mat cur = prev.clone();
+        cur(cv::Rect(10, 10, 20, 20)).setTo(100);
+        for (int i = 0; i < 3; ++i) d.update(cur, prev, cv::Matx33d::eye());
+        const double expected = std::string(mode) == "16bit" ? 100.0 : 42.0;
+        check(d.at(cv::Point2d(15, 15)) == expected, std::string("motion sum, ") + mode);
+    }
+}
+
+void test_fast_threshold() {
+    // Low-contrast texture: FAST at 30 finds few corners, far fewer than max_features / 2.
+    cv::Mat img(240, 320, CV_8U);
+    cv::RNG rng(7);
+    rng.fill(img, cv::RNG::UNIFORM, 100, 156);
+    cv::GaussianBlur(img, img, cv::Size(3, 3), 0);
+    std::vector<cv::KeyPoint> at30;
+    cv::FAST(img, at30, 30, true);
+    const Params paper;
+    check(paper.fast_threshold == 30 && paper.fast_min_threshold == 0, "paper defaults: FAST 30, not adapted");
+    check(static_cast<int>(at30.size()) < paper.max_features / 4, "test image has few FAST-30 corners (" +
+          std::to_string(at30.size()) + ")");
+    auto corners_tracked = [&img](const Params& p) {
+        FeatureTracker tracker(p, true);
+        tracker.track(img);
+        return static_cast<int>(tracker.track(img).cur.size());  // the same frame: all corners match
+    };
+    const int fixed = corners_tracked(paper);
+    check(fixed <= static_cast<int>(at30.size()) && fixed >= 0.9 * at30.size(),
+          "paper: one pass at 30 (" + std::to_string(fixed) + " of " + std::to_string(at30.size()) + ")");
+    Params adaptive = paper;
+    adaptive.fast_min_threshold = 5;
+    const int more = corners_tracked(adaptive);
+    check(more >= 0.9 * paper.max_features / 2, "adaptive: halved until max_features / 2 (" +
+          std::to_string(more) + ")");
+}
+
+void test_window_length() {
+    Params p;
+    check(Pipeline(p, 30.0, {}).window() == 120 && Pipeline(p, 25.0, {}).window() == 100,
+          "window: 4 s x fps (paper)");
+    p.history_frames = 100;
+    check(Pipeline(p, 30.0, {}).window() == 100 && Pipeline(p, 12.5, {}).window() == 100,
+          "window: a fixed frame count whatever the fps (library)");
+}
+
+void test_timeout_on_frames_without_observations() {
+    for (bool every_frame : {true, false}) {
+        Params p;
+        p.track_timeout_frames = 2;
+        p.timeout_every_frame = every_frame;
+        MotionImage d(p, true);
+        make_block_motion(d);
+        TrackBank bank(p, 100);
+        const cv::Matx33d still = cv::Matx33d::eye();
+        bank.update({{Box{50, 40, 80, 90}, 200}}, still, 0.04, d);
+        for (int i = 0; i < 5; ++i) bank.update({}, still, 0.04, d);
+        const size_t after_empty = bank.tracks().size();
+        bank.update({{Box{250, 150, 280, 200}, 200}}, still, 0.04, d);  // too far to match
+        const std::string tag = every_frame ? "every frame" : "library";
+        check(after_empty == (every_frame ? 0u : 1u), "timeout (" + tag + ") over frames without observations");
+        check(bank.tracks().size() == 1 && bank.tracks()[0].id == 2, "timeout (" + tag + ") on a frame with one");
+    }
+}
+
+void test_presets() {
+    Params p;
+    apply_preset(p, "original_pelican");
+    check(p.max_features == 500 && p.history_frames == 120 && p.member_min_motion == 10 &&
+              p.kalman_model == "velocity",
+          "original_pelican = original + pelican.ini's features and history");
+    Params q;
+    apply_preset(q, "paper");
+    check(q.dump() == Params().dump(), "paper preset = the defaults");
+    bool threw = false;
+    try {
+        apply_config_text(q, "dbscan_eps = 0.1\npreset = nope\n", "w.cfg");
+    } catch (const ConfigError& e) {
+        threw = std::string(e.what()).rfind("w.cfg:2: key 'preset': unknown preset 'nope'", 0) == 0;
+    }
+    check(threw, "unknown included preset names file and line");
+}
+
 }  // namespace
 
 int main() {
@@ -266,6 +438,13 @@ int main() {
     test_significance();
     test_homography_chain();
     test_config_errors();
+    test_rescaled_eps();
+    test_box_tests_before_inflation();
+    test_motion_sum_saturation();
+    test_fast_threshold();
+    test_window_length();
+    test_timeout_on_frames_without_observations();
+    test_presets();
     std::printf("%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
 }
