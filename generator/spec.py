@@ -89,7 +89,7 @@ SCHEMA: dict = {
             "count": Field(INTEGER, 0, min=0, max=200, help="flat discs evenly spaced round the marked workspace's edge"),
             "area_m": Field(VECTOR, [-4.0, -2.0, 4.0, 2.0], length=4, min=-1000, max=1000,
                             help="the marked workspace: x_min, y_min, x_max, y_max"),
-            "radius_m": Field(NUMBER, 0.1, min=0.02, max=2, help="disc radius (survey discs: ~0.1)"),
+            "radius_m": Field(NUMBER, 0.05, min=0.01, max=2, help="disc radius (0.05: ~1.6 FAST-30 corners per disc from 10 m, like real survey discs)"),
             "albedo": Field(VECTOR, [0.75, 0.75, 0.72], length=3, min=0, max=1),
             "items": ListOf(MARKER_ITEM, help="explicit list; when given, count is its length"),
         },

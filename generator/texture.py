@@ -114,9 +114,9 @@ def meadow(rng: np.random.Generator, texel_m: float, detail: float, contrast: fl
     shade = 1.0 + contrast * (0.12 * patches + 0.08 * clumps + 0.10 * blades)
     albedo = _shade([0.085, 0.155, 0.035], shade, hue, 0.15 * contrast)
     _sprinkle(albedo, rng, texel_m, 1.0 * detail, [
-        (0.30, 0.012, [0.55, 0.55, 0.5], 1.0),     # white clover flowers
-        (0.15, 0.012, [0.55, 0.45, 0.05], 1.0),    # yellow flowers (dandelions, buttercups)
-        (0.35, 0.02, [0.02, 0.035, 0.01], 0.9),    # dark gaps between clumps
+        (0.30, 0.015, [0.6, 0.6, 0.55], 1.0),      # white clover flowers
+        (0.15, 0.015, [0.6, 0.5, 0.05], 1.0),      # yellow flowers (dandelions, buttercups)
+        (0.35, 0.025, [0.02, 0.035, 0.01], 0.9),   # dark gaps between clumps
         (0.15, 0.05, [0.12, 0.2, 0.05], 0.7),      # clover patches
         (0.05, 0.12, SOIL, 0.8),                   # bare soil
     ])
@@ -134,9 +134,9 @@ def stubble(rng: np.random.Generator, texel_m: float, detail: float, contrast: f
     straw = periodic_noise(rng, size, 0.7)
     shade = 1.0 + contrast * (0.1 * swaths + 0.2 * straw + 0.1 * (rows - 0.5))
     albedo = _shade([0.32, 0.27, 0.15], shade, periodic_noise(rng, size, 3.0 * m), 0.05 * contrast)
-    _sprinkle(albedo, rng, texel_m, 150.0 * detail, [
-        (0.7, 0.012, [0.07, 0.06, 0.035], 0.9),    # gaps: soil and shadow between stalks
-        (0.3, 0.01, [0.5, 0.45, 0.3], 0.8),        # bright stalk tips and loose straw
+    _sprinkle(albedo, rng, texel_m, 7.5 * detail, [
+        (0.6, 0.035, [0.05, 0.045, 0.03], 0.9),    # gaps: soil and shadow between stalk clumps
+        (0.4, 0.025, [0.55, 0.5, 0.34], 0.8),      # bright clumps of loose straw
     ])
     return albedo
 
