@@ -1,6 +1,6 @@
 # One subject waving both arms (after standing still for a second: the paper's trial script)
 # among walking, running and standing distractors, seen from 12 m by the paper's camera
-# (640x480) on a drone flying an 8 m leg at 1 m/s. Laid out like the paper's trials
+# (640x480) on a drone flying a 4 m leg at 0.5 m/s. Laid out like the paper's trials
 # (Sec. IV-B): a mown lawn, the workspace's corners marked with survey discs, the
 # distractors at least 4.5 m from the subject (layout.min_separation_m), no path through
 # the subject's spot, trees at one side in view.
@@ -14,7 +14,7 @@ world:
   wind: {strength: 0.5}
 light: {preset: sunny}
 camera: {sensor: firefly_mv, fps: 30, gimbal_pitch_deg: -60}
-flight: {mode: legs, a: [-4, -6.93], b: [4, -6.93], altitude_m: 12, speed_mps: 1.0, hover_s: 2.0, heading_deg: 90}
+flight: {mode: legs, a: [-2, -6.93], b: [2, -6.93], altitude_m: 12, speed_mps: 0.5, hover_s: 2.0, heading_deg: 90}
 shake: {level: low}
 render: {preset: final}
 actors:
@@ -28,7 +28,7 @@ actors:
     path: [[-7.0, -4.0], [7.0, -4.0]]
     action: {name: walk, speed_mps: 1.4}
   - id: 3
-    path: [[-6.5, -3.0], [-6.5, 5.0]]
+    path: [[-7.0, 5.0], [7.0, 5.0]]
     action: {name: walk, speed_mps: 1.1}
   - id: 4
     path: [[7.0, -2.5], [7.0, 5.0]]

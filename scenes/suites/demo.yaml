@@ -16,7 +16,7 @@ clips:
       camera.fps: 15
       actors:
         - {id: 2, path: [[-7.0, -4.0], [7.0, -4.0]], action: {name: walk, speed_mps: 1.4}}
-        - {id: 3, path: [[-6.5, -3.0], [-6.5, 5.0]], action: {name: walk, speed_mps: 1.1}}
+        - {id: 3, path: [[-7.0, 5.0], [7.0, 5.0]], action: {name: walk, speed_mps: 1.1}}
         - {id: 4, path: [[7.0, -2.5], [7.0, 5.0]], action: {name: run, speed_mps: 3.2}}
   - id: trees-wind-nobody
     scene: ../people-trees-wind-empty.yaml

@@ -1,10 +1,10 @@
-# KTH analogue, mini: 1 actor x 4 scenarios x wave, walk, run = 12 clips of 6 s.
+# KTH analogue, mini: 1 actor x 4 scenarios x wave, walk, run = 12 clips of 20 s (KTH clips are ~20 s: person15_handwaving is 23 s).
 # KTH (paper Sec. IV-A): static camera, homogeneous background, 160x120 at 25 fps, four
 # scenarios: plain (s1), scale change (s2: here the camera moves between 13 and 9 m from
 # the person), other clothes (s3), light change (s4). An "actor" is a seed: it draws the
 # person's body and outfit.
 name: kth-like-mini
-description: "KTH analogue, mini: 1 actor x 4 scenarios x wave, walk, run = 12 clips of 6 s"
+description: "KTH analogue, mini: 1 actor x 4 scenarios x wave, walk, run = 12 clips of 20 s (KTH clips are ~20 s: person15_handwaving is 23 s)"
 preset: final
 paper: {table: "II, III", dataset: KTH, clips_per_action: 100, detection_rate: 0.78,
         fdr_wave: 0.0, miss_rate: 0.22, fdr_walk: 0.13, fdr_run: 0.0}
@@ -23,7 +23,7 @@ clips:
       scene: bases/kth.yaml
       id: "kth-wave-{scenario}-a{actor}"
       tags: {action: wave_both}
-      overrides: {duration: 6.0, actors: [*wave]}
+      overrides: {duration: 20.0, actors: [*wave]}
       axes:
         scenario:
           values:
@@ -36,7 +36,7 @@ clips:
       scene: bases/kth.yaml
       id: "kth-walk-{scenario}-a{actor}"
       tags: {action: walk}
-      overrides: {duration: 6.0, actors: [*walk]}
+      overrides: {duration: 20.0, actors: [*walk]}
       axes:
         scenario:
           values:
@@ -49,7 +49,7 @@ clips:
       scene: bases/kth.yaml
       id: "kth-run-{scenario}-a{actor}"
       tags: {action: run}
-      overrides: {duration: 6.0, actors: [*run]}
+      overrides: {duration: 20.0, actors: [*run]}
       axes:
         scenario:
           values:
