@@ -16,8 +16,8 @@ definitions:
   scale: &scale {flight: {mode: legs, a: [0.0, -13.0], b: [0.0, -9.0], speed_mps: 0.7, accel_mps2: 0.5, hover_s: 0.5}}
   light: &light {light: {preset: late_afternoon}, camera: {exposure_ev: -0.3}}
   wave: &wave {id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90}
-  walk: &walk {id: 1, action: walk, path: [[-3.0, 0.5], [3.0, 0.5]]}
-  run: &run {id: 1, action: run, path: [[-4.0, 0.8], [4.0, 0.8]]}
+  walk: &walk {id: 1, action: walk, path: [[-5.0, 0.5], [5.0, 0.5]]}     # out of the 3.8 m wide view and back, as KTH actors do
+  run: &run {id: 1, action: run, path: [[-8.0, 0.8], [8.0, 0.8]]}        # off screen ~2 s at each end
 clips:
   - sweep:
       scene: bases/kth.yaml
