@@ -21,6 +21,7 @@ SUBCOMMANDS = {
     "regress": ("benchmark.commands.regress", "compare a scored suite with a baseline"),
     "demo": ("benchmark.commands.demo", "the whole job on the built-in default"),
     "render-suite": ("benchmark.commands.render_suite", "render a suite into the clip cache (local or ray)"),
+    "compare-suites": ("benchmark.commands.compare_suites", "sim vs real: rank correlation of adapters' scores on two suites"),
     "realism": ("benchmark.commands.realism", "image statistics per region, rendered clips and real footage side by side"),
 }
 

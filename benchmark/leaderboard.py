@@ -1,69 +1,194 @@
 """Aggregating per-clip results into leaderboard rows, and writing leaderboard.json / .md.
 
 Fractions are in [0, 1] (the page and the Markdown show percentages); a metric with an
-empty denominator is None ("n/a"). Definitions: docs/metrics.md.
+empty denominator is None ("n/a"). Every rate over clips carries its counts and a 95 %
+Wilson interval; precision, recall, false alarms per minute and the median time to
+detection carry a seeded bootstrap interval over clips (benchmark/stats.py). Definitions:
+docs/metrics.md.
 """
 from __future__ import annotations
 
 import statistics
 from collections import defaultdict
+from dataclasses import dataclass
 from pathlib import Path
+from typing import Callable
 
+import numpy as np
+
+from . import stats
 from .results import atomic_write_bytes, atomic_write_json
 from .truth import CONDITION_KEYS
 
-LEADERBOARD_SCHEMA = "wavebench-leaderboard/1"
+LEADERBOARD_SCHEMA = "wavebench-leaderboard/2"
 UPPER_BOUND_NOTE = "it reads the ground truth; it checks the scorer and bounds every metric"
+PERIODICITY_WINDOW_S = 4.0  # the paper's window N = 4 x fps: a detector cannot call a track periodic sooner
+DETECTED = ("correct", "detected")  # "detected": a real clip without boxes, judged in time only
+INTERVAL_METHODS = {
+    "rates over clips (DR, FDR, MR, FDR walk/run/no-signal, trial success)": "Wilson score interval, 95 %",
+    "precision, recall, FA/min, TTD median": (f"percentile bootstrap over clips, 95 %, "
+                                              f"{stats.BOOTSTRAP_RESAMPLES} resamples, seed {stats.BOOTSTRAP_SEED}"),
+}
+
+
+def without_boxes(r: dict) -> bool:
+    """A real clip labelled without boxes (judged in time only)."""
+    return r["score"].get("box_metrics") is False
+
+
+def _counted_signal(r: dict) -> bool:
+    """A waving clip that counts towards DR / MR. The oracle reads boxes: a clip without
+    boxes gives it nothing to read, so it is left out of the upper bound's rates."""
+    return r["score"]["kind"] == "signal" and not (r.get("upper_bound") and without_boxes(r))
+
+
+@dataclass(frozen=True)
+class ClipRate:
+    """A rate over clips, declared once: which clips form the denominator, which are hits.
+
+    It feeds the leaderboard value, its counts and interval, the paired comparisons, the
+    sim-vs-real bootstrap and the regression gate.
+    """
+
+    name: str
+    label: str
+    member: Callable[[dict], bool]
+    hit: Callable[[dict], bool]
+    higher_is_better: bool
+
+
+def _no_signal(group=None):
+    return lambda r: r["score"]["kind"] == "no_signal" and (group is None or r["score"].get("table3_group") == group)
+
+
+CLIP_RATES = {rate.name: rate for rate in (
+    ClipRate("dr", "DR", _counted_signal, lambda r: r["score"]["outcome"] in DETECTED, True),
+    ClipRate("fdr", "FDR", lambda r: _counted_signal(r) and not without_boxes(r),
+             lambda r: r["score"]["outcome"] == "false_positive", False),
+    ClipRate("mr", "MR", _counted_signal,
+             lambda r: r["score"]["outcome"] not in (*DETECTED, "false_positive"), False),
+    ClipRate("fdr_walk", "FDR walk", _no_signal("walk"), lambda r: r["score"]["outcome"] == "false_detection", False),
+    ClipRate("fdr_run", "FDR run", _no_signal("run"), lambda r: r["score"]["outcome"] == "false_detection", False),
+    ClipRate("fdr_walk_run", "FDR walk+run", _no_signal("walk_run"),
+             lambda r: r["score"]["outcome"] == "false_detection", False),
+    ClipRate("no_signal_fdr", "FDR no-signal", _no_signal(), lambda r: r["score"]["outcome"] == "false_detection", False),
+    ClipRate("trial_success", "trial success", lambda r: bool(r["score"].get("trial")),
+             lambda r: r["score"]["trial"]["outcome"] == "success", True),
+)}
+TABLE3_RATES = {"walk": "fdr_walk", "run": "fdr_run", "walk_run": "fdr_walk_run"}
 
 
 def _ratio(num: float, den: float):
     return num / den if den else None
 
 
-def summarize(results: list[dict]) -> dict:
-    """Every leaderboard metric over a set of per-clip results of one adapter."""
+def rate(results: list[dict], name: str) -> dict:
+    """{k, n, value, ci95} of one clip rate over `results`."""
+    spec = CLIP_RATES[name]
+    members = [r for r in results if spec.member(r)]
+    k = sum(bool(spec.hit(r)) for r in members)
+    interval = stats.wilson(k, len(members))
+    return {"k": k, "n": len(members), "value": _ratio(k, len(members)),
+            "ci95": list(interval) if interval else None}
+
+
+def window_note(r: dict, window_s: float = PERIODICITY_WINDOW_S) -> str | None:
+    """A warning when the clip (after the gesture starts, on a waving clip) is shorter than the
+    periodicity window: a detector that needs the window cannot decide, so a miss or a
+    `clean` says little."""
+    fps, frames = r.get("fps"), r.get("num_frames")
+    if not fps or frames is None:
+        return None
+    start = r["score"].get("gesture_start_frame") if r["score"]["kind"] == "signal" else 0
+    span = (frames - (start or 0)) / fps
+    if span >= window_s:
+        return None
+    what = "after the gesture starts" if r["score"]["kind"] == "signal" else "in all"
+    return (f"{span:.1f} s {what}, shorter than the {window_s:g} s periodicity window "
+            f"(the paper's N = 4 x fps): a detector cannot decide here")
+
+
+def summarize(results: list[dict], intervals: bool = True) -> dict:
+    """Every leaderboard metric over a set of per-clip results of one adapter.
+
+    `intervals=False` skips the bootstrap intervals (the breakdowns keep their Wilson ones).
+    """
     scores = [r["score"] for r in results]
     ok = [r for r in results if r["status"] == "ok"]
     signal = [s for s in scores if s["kind"] == "signal"]
     no_signal = [s for s in scores if s["kind"] == "no_signal"]
-    n_signal = len(signal)
-    correct = sum(s["outcome"] in ("correct", "detected") for s in signal)  # "detected": box-less real clips
-    false_pos = sum(s["outcome"] == "false_positive" for s in signal)
-    table3 = {}
-    for group in ("walk", "run", "walk_run"):
-        members = [s for s in no_signal if s["table3_group"] == group]
-        if members:
-            table3[group] = {"n": len(members),
-                             "fdr": _ratio(sum(s["outcome"] == "false_detection" for s in members), len(members))}
+    rates = {name: rate(results, name) for name in CLIP_RATES}
+    table3 = {group: {"n": rates[name]["n"], "fdr": rates[name]["value"]}  # counts, interval: rates[fdr_<group>]
+              for group, name in TABLE3_RATES.items() if rates[name]["n"]}
     trials = [s["trial"] for s in scores if s.get("trial")]
     successes = [t for t in trials if t["outcome"] == "success"]
     ttd = sorted(s["time_to_detection_s"] for s in signal if s["time_to_detection_s"] is not None)
     tp = sum(s["frame_tp"] for s in scores)
     fp = sum(s["frame_fp"] for s in scores)
     fn = sum(s["frame_fn"] for s in scores)
+    false_alarms = sum(r["score"]["false_alarms"] for r in ok)
     ok_minutes = sum(r["score"]["duration_s"] for r in ok) / 60.0
     reported_frames = sum(r["runtime"]["frames_reported"] for r in ok)
     ok_frames = sum(r["num_frames"] for r in ok)
-    return {
+    metrics = {
         "clips": len(results), "errors": len(results) - len(ok),
-        "signal_clips": n_signal,
+        "signal_clips": len(signal),
         "signal_clips_without_boxes": sum(s.get("box_metrics") is False for s in signal),
-        "dr": _ratio(correct, n_signal), "fdr": _ratio(false_pos, n_signal),
-        "mr": _ratio(n_signal - correct - false_pos, n_signal),
+        "upper_bound_clips_left_out": sum(r["score"]["kind"] == "signal" and not _counted_signal(r) for r in results),
+        "dr": rates["dr"]["value"], "fdr": rates["fdr"]["value"], "mr": rates["mr"]["value"],
         "no_signal_clips": len(no_signal),
-        "no_signal_fdr": _ratio(sum(s["outcome"] == "false_detection" for s in no_signal), len(no_signal)),
+        "no_signal_fdr": rates["no_signal_fdr"]["value"],
         "table3": table3,
-        "trials": len(trials), "trial_success": _ratio(len(successes), len(trials)),
+        "trials": len(trials), "trial_success": rates["trial_success"]["value"],
         "trial_mean_tries": statistics.fmean(t["tries"] for t in successes if t["tries"]) if any(t["tries"] for t in successes) else None,
         "ttd_median_s": statistics.median(ttd) if ttd else None,
         "ttd_mean_s": statistics.fmean(ttd) if ttd else None,
         "ttd_s": ttd,
-        "false_alarms_per_min": _ratio(sum(r["score"]["false_alarms"] for r in ok), ok_minutes),
+        "false_alarms": false_alarms, "minutes": ok_minutes,
+        "false_alarms_per_min": _ratio(false_alarms, ok_minutes),
+        "frame_tp": tp, "frame_fp": fp, "frame_fn": fn,
         "precision": _ratio(tp, tp + fp), "recall": _ratio(tp, tp + fn),
         "ms_per_frame": _ratio(sum(r["runtime"]["ms_total_reported"] for r in ok), reported_frames),
         "wall_ms_per_frame": _ratio(1000.0 * sum(r["runtime"]["wall_s"] for r in ok), ok_frames),
         "stage_ms_per_frame": _stage_means(ok),
+        "rates": rates,
+        "clips_shorter_than_window": sum(window_note(r) is not None for r in results),
     }
+    if intervals:
+        metrics["ci95"] = bootstrap_intervals(results)
+    return metrics
+
+
+def _frac(num: np.ndarray, den: np.ndarray) -> np.ndarray:
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(den > 0, num / np.where(den > 0, den, 1), np.nan)
+
+
+BOOTSTRAP_MIN_CLIPS = 5  # fewer clips carrying a quantity: no bootstrap interval (it would be degenerate)
+
+
+def bootstrap_intervals(results: list[dict]) -> dict:
+    """Seeded bootstrap over clips for the metrics that are not one rate over clips; None for a
+    metric carried by fewer than BOOTSTRAP_MIN_CLIPS clips."""
+    scores = [r["score"] for r in results]
+    tp = np.array([s["frame_tp"] for s in scores], dtype=float)
+    fp = np.array([s["frame_fp"] for s in scores], dtype=float)
+    fn = np.array([s["frame_fn"] for s in scores], dtype=float)
+    ok = [r for r in results if r["status"] == "ok"]
+    ttd = [s["time_to_detection_s"] for s in scores if s["kind"] == "signal" and s["time_to_detection_s"] is not None]
+    ratio = lambda a, b: _frac(a.sum(1), a.sum(1) + b.sum(1))  # noqa: E731
+    plans = {  # metric: (clips that carry it, statistic, per-clip columns)
+        "precision": (int(((tp + fp) > 0).sum()), ratio, [tp, fp]),
+        "recall": (int(((tp + fn) > 0).sum()), ratio, [tp, fn]),
+        "false_alarms_per_min": (len(ok), lambda a, m: _frac(a.sum(1), m.sum(1)),
+                                 [[r["score"]["false_alarms"] for r in ok], [r["score"]["duration_s"] / 60.0 for r in ok]]),
+        "ttd_median_s": (len(ttd), lambda t: np.median(t, axis=1), [ttd]),
+    }
+    out = {}
+    for name, (carriers, statistic, columns) in plans.items():
+        interval = stats.bootstrap(statistic, columns) if carriers >= BOOTSTRAP_MIN_CLIPS else None
+        out[name] = list(interval) if interval else None
+    return out
 
 
 def _stage_means(results: list[dict]) -> dict:
@@ -89,7 +214,8 @@ def breakdown(results: list[dict]) -> dict:
         groups = defaultdict(list)
         for r in results:
             groups[condition_value((r.get("conditions") or {}).get(key))].append(r)
-        out[key] = {value: _without_lists(summarize(members)) for value, members in sorted(groups.items(), key=condition_order)}
+        out[key] = {value: _without_lists(summarize(members, intervals=False))
+                    for value, members in sorted(groups.items(), key=condition_order)}
     return out
 
 
@@ -103,6 +229,99 @@ def condition_order(item):
 
 def _without_lists(metrics: dict) -> dict:
     return {k: v for k, v in metrics.items() if k != "ttd_s"}
+
+
+def _clip_reason(r: dict) -> str:
+    if r["status"] != "ok":
+        return f"{r['status']}: {r['reason']}"
+    trial = r["score"].get("trial")
+    return trial.get("reason", "") if trial else ""
+
+
+def clip_table(results: list[dict]) -> list[dict]:
+    """One entry per clip: its conditions, notes, and every adapter's outcome, time to detection and reason.
+
+    Enough to recompute every CLIP_RATES rate (`results_from_clip_table`)."""
+    by_clip = defaultdict(list)
+    for r in results:
+        by_clip[r["clip_id"]].append(r)
+    table = []
+    for clip_id in sorted(by_clip):
+        members = by_clip[clip_id]
+        first = members[0]
+        notes = []
+        if without_boxes(first):
+            notes.append("no boxes: judged in time only")
+        short = window_note(first)
+        if short:
+            notes.append(short)
+        outcomes = {}
+        for r in sorted(members, key=lambda r: r["adapter"]):
+            left_out = r["score"]["kind"] == "signal" and not _counted_signal(r)
+            trial = r["score"].get("trial")
+            outcomes[r["adapter"]] = {
+                "outcome": r["score"]["outcome"], "counted": not left_out,
+                "trial": trial["outcome"] if trial else None,
+                "status": r["status"], "ttd_s": r["score"].get("time_to_detection_s"),
+                "reason": "the oracle reads boxes and this clip has none" if left_out else _clip_reason(r),
+            }
+        table.append({"clip": clip_id, "kind": first["score"]["kind"], "table3_group": first["score"].get("table3_group"),
+                      "conditions": first.get("conditions") or {},
+                      "without_boxes": without_boxes(first), "short_for_window": short is not None,
+                      "notes": notes, "outcomes": outcomes})
+    return table
+
+
+def results_from_clip_table(board: dict) -> list[dict]:
+    """Per-clip results as far as CLIP_RATES needs them, from a leaderboard's clip table."""
+    upper = {row["adapter"]: row["upper_bound"] for row in board["rows"]}
+    out = []
+    for entry in board.get("clip_table") or []:
+        for adapter, o in entry["outcomes"].items():
+            score = {"kind": entry["kind"], "outcome": o["outcome"], "table3_group": entry.get("table3_group"),
+                     "trial": {"outcome": o["trial"]} if o.get("trial") else None}
+            if entry.get("without_boxes"):
+                score["box_metrics"] = False
+            out.append({"clip_id": entry["clip"], "adapter": adapter, "upper_bound": upper.get(adapter, False),
+                        "status": o["status"], "score": score})
+    return out
+
+
+PAIRED_METRICS = ("dr", "no_signal_fdr", "trial_success")
+PAIRED_ALPHA = 0.05
+PAIRED_SHOWN = 12  # rows of the comparison table in the Markdown and on the page
+PAIRED_METHOD = ("exact McNemar test (two-sided sign test on the clips where exactly one of the two adapters "
+                 "has a hit), over the clips both ran; p-values Holm-adjusted over every comparison with a "
+                 "discordant clip; a difference is real when the adjusted p < 0.05")
+
+
+def paired_comparisons(rows: list[dict], by_adapter: dict) -> dict:
+    """Every pair of detector rows (not upper bounds) on every paired metric, on the same clips."""
+    detectors = [row["adapter"] for row in rows if not row["upper_bound"]]
+    comparisons, ties = [], 0
+    for metric in PAIRED_METRICS:
+        spec = CLIP_RATES[metric]
+        hits = {a: {r["clip_id"]: bool(spec.hit(r)) for r in by_adapter[a] if spec.member(r)} for a in detectors}
+        for i, a in enumerate(detectors):
+            for b in detectors[i + 1:]:
+                shared = sorted(set(hits[a]) & set(hits[b]))
+                if not shared:
+                    continue
+                a_only = sum(hits[a][c] and not hits[b][c] for c in shared)
+                b_only = sum(hits[b][c] and not hits[a][c] for c in shared)
+                if a_only + b_only == 0:
+                    ties += 1
+                    continue
+                better = a if (a_only > b_only) == spec.higher_is_better else b
+                comparisons.append({"metric": metric, "a": a, "b": b, "clips": len(shared),
+                                    "a_only": a_only, "b_only": b_only, "better": better,
+                                    "p": stats.exact_mcnemar(a_only, b_only)})
+    for c, adjusted in zip(comparisons, stats.holm([c["p"] for c in comparisons])):
+        c["p_holm"] = adjusted
+        c["real"] = adjusted < PAIRED_ALPHA
+    comparisons.sort(key=lambda c: (c["p"], c["metric"], c["a"], c["b"]))
+    return {"method": PAIRED_METHOD, "alpha": PAIRED_ALPHA, "metrics": list(PAIRED_METRICS),
+            "comparisons": comparisons, "pairs_without_discordant_clips": ties}
 
 
 def build(results: list[dict], suite: str, suite_hash: str) -> dict:
@@ -130,7 +349,9 @@ def build(results: list[dict], suite: str, suite_hash: str) -> dict:
     rows.sort(key=lambda row: (not row["upper_bound"], -(row["metrics"]["dr"] or 0.0),
                                row["metrics"]["no_signal_fdr"] or 0.0, row["adapter"]))
     return {"schema": LEADERBOARD_SCHEMA, "suite": suite, "suite_hash": suite_hash,
-            "clips": sorted({r["clip_id"] for r in current}), "stale_adapters": stale, "rows": rows}
+            "clips": sorted({r["clip_id"] for r in current}), "stale_adapters": stale, "rows": rows,
+            "interval_methods": INTERVAL_METHODS, "periodicity_window_s": PERIODICITY_WINDOW_S,
+            "paired": paired_comparisons(rows, by_adapter), "clip_table": clip_table(current)}
 
 
 def _sum_warnings(members: list[dict]) -> dict:
@@ -149,22 +370,64 @@ def num(value, digits: int = 2) -> str:
     return "n/a" if value is None else f"{value:.{digits}f}"
 
 
+def _bounds(ci, scale: float = 100.0, digits: int = 0) -> str:
+    return "" if not ci else f" [{scale * ci[0]:.{digits}f}, {scale * ci[1]:.{digits}f}]"
+
+
+def rate_cell(m: dict, name: str) -> str:
+    """'60 % [23, 88] (3/5)': the rate, its 95 % interval and its clips; 'n/a' with no clip to count."""
+    r = (m.get("rates") or {}).get(name)
+    if r is None:  # a leaderboard of the first schema: no counts
+        return pct(m.get(name))
+    if not r["n"]:
+        return "n/a"
+    return f"{100.0 * r['value']:.0f} %{_bounds(r['ci95'])} ({r['k']}/{r['n']})"
+
+
+def _boot_bounds(m: dict, name: str, scale: float = 100.0, digits: int = 0) -> str:
+    ci = m.get("ci95")
+    if ci is None:  # a breakdown cell, or a leaderboard of the first schema
+        return ""
+    return _bounds(ci[name], scale, digits) if ci.get(name) else " [few clips]"
+
+
+def _boxes_cell(m: dict, name: str, k: int, n: int) -> str:
+    if m.get(name) is None:
+        return "n/a"
+    return f"{100.0 * m[name]:.0f} %{_boot_bounds(m, name)} ({k}/{n})"
+
+
+def ttd_cell(m: dict) -> str:
+    if m.get("ttd_median_s") is None:
+        return "n/a"
+    return f"{m['ttd_median_s']:.2f}{_boot_bounds(m, 'ttd_median_s', 1.0, 2)} (n={len(m.get('ttd_s') or []) or '?'})"
+
+
+def fa_cell(m: dict) -> str:
+    if m.get("false_alarms_per_min") is None:
+        return "n/a"
+    ci = _boot_bounds(m, "false_alarms_per_min", 1.0, 2)
+    if "false_alarms" not in m:
+        return num(m["false_alarms_per_min"])
+    return f"{m['false_alarms_per_min']:.2f}{ci} ({m['false_alarms']} in {m['minutes']:.1f} min)"
+
+
 def display_name(row: dict) -> str:
     return f"{row['adapter']} (upper bound)" if row["upper_bound"] else row["adapter"]
 
 
 COLUMNS = [  # (header, getter) shared by the Markdown and the HTML tables
-    ("DR", lambda m: pct(m["dr"])),
-    ("FDR", lambda m: pct(m["fdr"])),
-    ("MR", lambda m: pct(m["mr"])),
-    ("FDR walk", lambda m: pct(m["table3"].get("walk", {}).get("fdr"))),
-    ("FDR run", lambda m: pct(m["table3"].get("run", {}).get("fdr"))),
-    ("FDR no-signal", lambda m: pct(m["no_signal_fdr"])),
-    ("trial success", lambda m: pct(m["trial_success"])),
-    ("TTD median s", lambda m: num(m["ttd_median_s"])),
-    ("FA/min", lambda m: num(m["false_alarms_per_min"])),
-    ("precision", lambda m: pct(m["precision"])),
-    ("recall", lambda m: pct(m["recall"])),
+    ("DR", lambda m: rate_cell(m, "dr")),
+    ("FDR", lambda m: rate_cell(m, "fdr")),
+    ("MR", lambda m: rate_cell(m, "mr")),
+    ("FDR walk", lambda m: rate_cell(m, "fdr_walk")),
+    ("FDR run", lambda m: rate_cell(m, "fdr_run")),
+    ("FDR no-signal", lambda m: rate_cell(m, "no_signal_fdr")),
+    ("trial success", lambda m: rate_cell(m, "trial_success")),
+    ("TTD median s", ttd_cell),
+    ("FA/min", fa_cell),
+    ("precision", lambda m: _boxes_cell(m, "precision", m.get("frame_tp", 0), m.get("frame_tp", 0) + m.get("frame_fp", 0))),
+    ("recall", lambda m: _boxes_cell(m, "recall", m.get("frame_tp", 0), m.get("frame_tp", 0) + m.get("frame_fn", 0))),
     ("ms/frame", lambda m: num(m["ms_per_frame"])),
     ("wall ms/frame", lambda m: num(m["wall_ms_per_frame"])),
     ("errors", lambda m: f"{m['errors']}/{m['clips']}"),
@@ -179,7 +442,106 @@ def stamp_line(board: dict) -> str:
             f"generator {', '.join(gen) or 'n/a'}; Blender {', '.join(blender) or 'n/a'}")
 
 
-def markdown(board: dict) -> str:
+SMALL_SUITE_CLIPS = 30
+
+
+def reading_notes(board: dict) -> list[str]:
+    """What a reader must know to weigh the numbers (plain text; the Markdown and the page show it)."""
+    rows = board["rows"]
+    notes = [f"Each rate over clips: value, 95 % Wilson interval in percent, and (hits/clips). Precision and "
+             f"recall: (matched boxes/boxes) over frames, TTD median: (n detected clips), FA/min: (false alarms "
+             f"in minutes run); their interval is a {INTERVAL_METHODS['precision, recall, FA/min, TTD median']}, "
+             f"given when at least {BOOTSTRAP_MIN_CLIPS} clips carry the quantity ('few clips' otherwise)."]
+    if len(board["clips"]) < SMALL_SUITE_CLIPS:
+        notes.append(f"Only {len(board['clips'])} clips: the intervals are wide and these are not the paper's "
+                     f"figures (the paper's Tables II-IV are over 22-100 clips per cell; docs/reproduction.md).")
+    boxless = max((row["metrics"].get("signal_clips_without_boxes", 0) for row in rows), default=0)
+    if boxless:
+        n_signal = max(row["metrics"]["signal_clips"] for row in rows)
+        notes.append(f"{boxless} of {n_signal} waving clips have no boxes (real footage labelled per clip; "
+                     f"signal_clips_without_boxes = {boxless}): DR counts a signal box inside the gesture window; "
+                     f"on the body or off it cannot be told, so FDR is over the waving clips with boxes only "
+                     f"(n/a when there are none) and DR + FDR + MR need not add up to 100 %.")
+    left_out = max((row["metrics"].get("upper_bound_clips_left_out", 0) for row in rows if row["upper_bound"]), default=0)
+    if left_out:
+        notes.append(f"The upper bound reads boxes: the {left_out} waving clip(s) without boxes give it nothing to "
+                     f"read, so they are left out of its DR / FDR / MR (n/a when no waving clip has boxes); "
+                     f"this is not a failure of the scorer.")
+    short = [c["clip"] for c in board.get("clip_table", []) if c["short_for_window"]]
+    if short:
+        notes.append(f"{len(short)} clip(s) are shorter than the {board.get('periodicity_window_s', PERIODICITY_WINDOW_S):g} s "
+                     f"periodicity window (the paper's N = 4 x fps; marked 'short' in the per-clip table): a detector "
+                     f"with that window cannot call anything periodic there, so their miss / clean says little: "
+                     f"{', '.join(short)}.")
+    return notes
+
+
+def paired_lines(board: dict) -> tuple[list[str], list[dict]]:
+    """(sentences, comparisons to tabulate) of the paired-comparison section."""
+    paired = board.get("paired") or {}
+    comparisons = paired.get("comparisons", [])
+    labels = {name: CLIP_RATES[name].label for name in CLIP_RATES}
+    real = [c for c in comparisons if c["real"]]
+    lines = [f"Method: {paired.get('method', '')}. With d discordant clips the smallest possible p is 2^(1-d): "
+             f"at least 6 are needed for p < 0.05 before any adjustment."]
+    if real:
+        for c in real:
+            worse = c["b"] if c["better"] == c["a"] else c["a"]
+            lines.append(f"Real: {c['better']} better than {worse} on {labels[c['metric']]} "
+                         f"({c['a']} only {c['a_only']}, {c['b']} only {c['b_only']} of {c['clips']} clips; "
+                         f"p = {c['p']:.3g}, Holm {c['p_holm']:.3g}).")
+    else:
+        lines.append(f"No difference between detectors is shown to be real on "
+                     f"{', '.join(labels[m] for m in paired.get('metrics', []))} "
+                     f"({len(comparisons)} comparisons with a discordant clip, "
+                     f"{paired.get('pairs_without_discordant_clips', 0)} without).")
+    return lines, comparisons
+
+
+def clip_conditions(entry: dict) -> str:
+    conditions = entry["conditions"]
+    parts = [f"{key} {condition_value(conditions[key])}" for key in CONDITION_KEYS if key in conditions]
+    return ", ".join(parts) or "n/a"
+
+
+def outcome_text(o: dict) -> str:
+    """'correct 4.10 s; trial success: found the subject in try 1'."""
+    text = o["outcome"] if o.get("counted", True) else "n/a"
+    if o["ttd_s"] is not None:
+        text += f" {o['ttd_s']:.2f} s"
+    if o.get("trial"):
+        text += f"; trial {o['trial']}"
+    if o["reason"]:
+        text += f": {o['reason']}"
+    return text
+
+
+def clip_media(out_dir: Path, clips: list[str]) -> dict:
+    """{clip: {"preview": relative path or None, "video": relative path or None}} for what the folder holds."""
+    out = {}
+    for clip in clips:
+        preview, video = f"previews/{clip}.jpg", f"videos/{clip}.mp4"
+        out[clip] = {"preview": preview if (Path(out_dir) / preview).is_file() else None,
+                     "video": video if (Path(out_dir) / video).is_file() else None}
+    return out
+
+
+NO_PREVIEW = "no preview (not written: the clip was not at hand or beyond --previews)"
+NO_VIDEO = "no video (the clip folder was not at hand when this was written; results are committed without clips)"
+
+
+def _md_media(media: dict | None) -> str:
+    media = media or {"preview": None, "video": None}
+    cell = f"[frames]({media['preview']})" if media["preview"] else NO_PREVIEW
+    return cell + (f" · [video]({media['video']})" if media["video"] else " · no video")
+
+
+def _md_cell(text: str) -> str:
+    return text.replace("|", "\\|").replace("\n", " ")
+
+
+def markdown(board: dict, media: dict | None = None) -> str:
+    media = media or {}
     lines = [f"# Leaderboard: {board['suite']}", "", stamp_line(board), "",
              "| adapter | version | " + " | ".join(h for h, _ in COLUMNS) + " |",
              "|---|---|" + "---|" * len(COLUMNS)]
@@ -188,6 +550,16 @@ def markdown(board: dict) -> str:
         lines.append("| " + " | ".join(cells) + " |")
     if any(row["upper_bound"] for row in board["rows"]):
         lines += ["", f"Rows marked *(upper bound)* are not detectors: {UPPER_BOUND_NOTE}."]
+    lines += [""] + [f"- {note}" for note in reading_notes(board)]
+    sentences, comparisons = paired_lines(board)
+    lines += ["", "## Paired comparisons (same clips)", ""] + sentences
+    if comparisons:
+        shown = comparisons[:PAIRED_SHOWN]
+        lines += ["", "| metric | A | B | clips | A only | B only | p | Holm p | real |", "|---|---|---|---|---|---|---|---|---|"]
+        lines += [f"| {CLIP_RATES[c['metric']].label} | {c['a']} | {c['b']} | {c['clips']} | {c['a_only']} | "
+                  f"{c['b_only']} | {c['p']:.3g} | {c['p_holm']:.3g} | {'yes' if c['real'] else 'no'} |" for c in shown]
+        if len(comparisons) > len(shown):
+            lines += ["", f"The smallest {len(shown)} p-values of {len(comparisons)}; every comparison is in leaderboard.json (`paired`)."]
     for key in CONDITION_KEYS:
         values = sorted({v for row in board["rows"] for v in row["breakdown"][key]}, key=lambda v: condition_order((v,)))
         if len(values) < 2:
@@ -197,8 +569,22 @@ def markdown(board: dict) -> str:
             cells = []
             for value in values:
                 m = row["breakdown"][key].get(value)
-                cells.append("" if m is None else f"DR {pct(m['dr'])}, FDR-ns {pct(m['no_signal_fdr'])}")
+                cells.append("" if m is None else f"DR {rate_cell(m, 'dr')}, FDR-ns {rate_cell(m, 'no_signal_fdr')}")
             lines.append(f"| {display_name(row)} | " + " | ".join(cells) + " |")
+    table = board.get("clip_table") or []
+    if table:
+        adapters = [row["adapter"] for row in board["rows"]]
+        lines += ["", "## Per-clip outcomes", "",
+                  "Outcome, time to detection, trial outcome and reason per adapter; 'short': the clip is shorter "
+                  "than the periodicity window.", "",
+                  "| clip | preview | conditions | kind | " + " | ".join(display_name(row) for row in board["rows"]) + " | notes |",
+                  "|---|---|---|---|" + "---|" * len(adapters) + "---|"]
+        for entry in table:
+            kind = entry["kind"] + (" (short)" if entry["short_for_window"] else "")
+            cells = [entry["clip"], _md_media(media.get(entry["clip"])), clip_conditions(entry), kind]
+            cells += [outcome_text(entry["outcomes"][a]) if a in entry["outcomes"] else "not run" for a in adapters]
+            cells.append("; ".join(entry["notes"]))
+            lines.append("| " + " | ".join(_md_cell(c) for c in cells) + " |")
     failures = [(row["adapter"], f) for row in board["rows"] for f in row["failures"]]
     if failures:
         lines += ["", "## Failed runs", ""]
@@ -209,5 +595,6 @@ def markdown(board: dict) -> str:
 
 
 def write(board: dict, out_dir: Path) -> None:
-    atomic_write_bytes(Path(out_dir) / "leaderboard.md", markdown(board).encode())
+    media = clip_media(out_dir, board["clips"])
+    atomic_write_bytes(Path(out_dir) / "leaderboard.md", markdown(board, media).encode())
     atomic_write_json(Path(out_dir) / "leaderboard.json", board)

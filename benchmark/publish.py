@@ -22,6 +22,7 @@ def publish(out_dir: Path, suite_name: str, suite_hash: str, truths: list[ClipTr
             rows = [(row["adapter"], leaderboard.display_name(row), status.get((row["adapter"], truth.clip_id), False))
                     for row in board["rows"]]
             write_preview(out_dir, truth, rows)
+        report.copy_videos(out_dir, truths)  # videos/<clip>.mp4, linked from the per-clip table
     page = report.write_page(board, out_dir)
     leaderboard.write(board, out_dir)  # last: its presence means the folder is complete
     return board, page

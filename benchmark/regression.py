@@ -1,8 +1,12 @@
 """Comparing a scored suite with a stored baseline leaderboard (tolerances: docs/metrics.md).
 
 Each tolerance is absolute, in the metric's own unit (fractions for rates). A metric
-regresses when it moves in its bad direction by more than its tolerance. Runtime is
-compared only when a relative runtime tolerance is given (it depends on the machine).
+regresses when it moves in its bad direction by more than its tolerance and, when the
+baseline gives the metric a 95 % interval, the current value also falls outside that
+interval on the bad side: a change the baseline's own sample size cannot tell from noise
+is reported ("within the interval") but does not fail. Errors and runtime have no
+interval (tolerance only); runtime is compared only when a relative runtime tolerance is
+given (it depends on the machine). Deterministic: the intervals are read from the baseline.
 """
 from __future__ import annotations
 
@@ -21,6 +25,7 @@ TOLERANCES = {  # metric: (better direction, absolute tolerance)
     "ttd_median_s": (LOWER, 0.5),
     "errors": (LOWER, 0),
 }
+EPS = 1e-12
 
 
 @dataclass(frozen=True)
@@ -31,9 +36,10 @@ class Finding:
     current: object
     regressed: bool
     note: str
+    changed: bool = False  # moved beyond the tolerance in the bad direction, regressed or not
 
     def line(self) -> str:
-        mark = "REGRESSED" if self.regressed else "ok"
+        mark = "REGRESSED" if self.regressed else "changed" if self.changed else "ok"
         return f"{mark:<9} {self.adapter:<28} {self.metric:<22} {_fmt(self.baseline):>10} -> {_fmt(self.current):<10} {self.note}"
 
 
@@ -43,14 +49,30 @@ def _fmt(value) -> str:
     return f"{value:.4g}" if isinstance(value, float) else str(value)
 
 
-def _check(adapter: str, metric: str, base, cur, direction: str, tolerance: float) -> Finding:
+def baseline_interval(metrics: dict, metric: str):
+    """The baseline's 95 % interval of `metric` ([low, high]), or None (none stored, first schema)."""
+    rate = (metrics.get("rates") or {}).get(metric)
+    if rate is not None:
+        return rate.get("ci95")
+    return (metrics.get("ci95") or {}).get(metric)
+
+
+def _check(adapter: str, metric: str, base, cur, direction: str, tolerance: float, interval=None) -> Finding:
     if base is None:
         return Finding(adapter, metric, base, cur, False, "no baseline value")
     if cur is None:
         return Finding(adapter, metric, base, cur, True, "now n/a")
     worse = (base - cur) if direction == HIGHER else (cur - base)
-    regressed = worse > tolerance + 1e-12
-    return Finding(adapter, metric, base, cur, regressed, f"{direction} is better, tolerance {tolerance:g}")
+    beyond_tolerance = worse > tolerance + EPS
+    note = f"{direction} is better, tolerance {tolerance:g}"
+    if interval is None:
+        return Finding(adapter, metric, base, cur, beyond_tolerance, note, beyond_tolerance)
+    low, high = interval
+    outside = cur < low - EPS if direction == HIGHER else cur > high + EPS
+    note += f", baseline 95 % interval [{low:.3g}, {high:.3g}]"
+    if beyond_tolerance and not outside:
+        note += ": within the interval, not flagged"
+    return Finding(adapter, metric, base, cur, beyond_tolerance and outside, note, beyond_tolerance)
 
 
 def compare(baseline: dict, current: dict, runtime_tolerance: float | None = None) -> list[Finding]:
@@ -63,11 +85,12 @@ def compare(baseline: dict, current: dict, runtime_tolerance: float | None = Non
         if row is None:
             findings.append(Finding(name, "(adapter)", "present", "missing", True, "not in the current results"))
             continue
+        base_metrics = base_row["metrics"]
         for metric, (direction, tolerance) in TOLERANCES.items():
-            findings.append(_check(name, metric, base_row["metrics"].get(metric), row["metrics"].get(metric),
-                                   direction, tolerance))
+            findings.append(_check(name, metric, base_metrics.get(metric), row["metrics"].get(metric),
+                                   direction, tolerance, baseline_interval(base_metrics, metric)))
         if runtime_tolerance is not None:
-            base = base_row["metrics"].get("ms_per_frame")
+            base = base_metrics.get("ms_per_frame")
             allowed = None if base is None else base * runtime_tolerance
             findings.append(_check(name, "ms_per_frame", base, row["metrics"].get("ms_per_frame"), LOWER, allowed or 0.0))
     return findings

@@ -1,11 +1,13 @@
 """The static leaderboard page: index.html with matplotlib plots and clip previews.
 
-The page uses only relative links (plots/, previews/), so the results folder can be
-copied or served as it is.
+The page uses only relative links (plots/, previews/, videos/), so the results folder can
+be copied or served as it is; a clip without a preview image or video says so in its place.
 """
 from __future__ import annotations
 
 import html
+import os
+import shutil
 from pathlib import Path
 
 import matplotlib
@@ -13,8 +15,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
-from .leaderboard import BREAKDOWN_COLUMNS, COLUMNS, UPPER_BOUND_NOTE, condition_order, display_name, stamp_line  # noqa: E402
+from .leaderboard import (BREAKDOWN_COLUMNS, CLIP_RATES, COLUMNS, NO_PREVIEW, NO_VIDEO, PAIRED_SHOWN,  # noqa: E402
+                          UPPER_BOUND_NOTE, clip_conditions, clip_media, condition_order, display_name,
+                          outcome_text, paired_lines, reading_notes, stamp_line)
 from .results import atomic_write_bytes  # noqa: E402
+from .sim_real import load_comparisons, sim_real_html  # noqa: E402
 from .truth import CONDITION_KEYS  # noqa: E402
 
 STYLE = """
@@ -25,6 +30,10 @@ th:first-child, td:first-child { text-align: left; }
 tr.upper-bound { background: #eef; font-style: italic; }
 .badge { background: #447; color: white; border-radius: 3px; padding: 0 0.3em; font-size: 0.8em; }
 img { max-width: 100%; border: 1px solid #ccc; }
+img.thumb { width: 240px; }
+table#clips td { text-align: left; white-space: normal; vertical-align: top; min-width: 7em; }
+td.short, span.short { color: #a40; }
+ul.notes li { margin: 0.3em 0; }
 """
 
 
@@ -37,16 +46,27 @@ def _save(fig, path: Path) -> None:
 
 
 def plot_detection_vs_altitude(board: dict, path: Path) -> None:
+    """DR per altitude with its 95 % Wilson interval as a band (an error bar where one altitude)."""
     fig, ax = plt.subplots(figsize=(6, 3.5))
     for row in board["rows"]:
-        points = [(float(v), m["dr"]) for v, m in row["breakdown"]["altitude_m"].items()
-                  if v != "n/a" and m["dr"] is not None]
-        if points:
-            points.sort()
-            ax.plot([p[0] for p in points], [100 * p[1] for p in points], marker="o",
-                    linestyle="--" if row["upper_bound"] else "-", label=display_name(row))
+        points = []
+        for value, m in row["breakdown"]["altitude_m"].items():
+            r = (m.get("rates") or {}).get("dr")
+            if value != "n/a" and m["dr"] is not None:
+                points.append((float(value), m["dr"], (r or {}).get("ci95") or [m["dr"], m["dr"]]))
+        if not points:
+            continue
+        points.sort()
+        xs, ys = [p[0] for p in points], [100 * p[1] for p in points]
+        line, = ax.plot(xs, ys, marker="o", linestyle="--" if row["upper_bound"] else "-", label=display_name(row))
+        lows, highs = [100 * p[2][0] for p in points], [100 * p[2][1] for p in points]
+        if len(points) > 1:
+            ax.fill_between(xs, lows, highs, color=line.get_color(), alpha=0.12, linewidth=0)
+        else:
+            ax.errorbar(xs, ys, yerr=[[max(0.0, ys[0] - lows[0])], [max(0.0, highs[0] - ys[0])]],
+                        color=line.get_color(), capsize=3)
     ax.set_xlabel("altitude (m)")
-    ax.set_ylabel("detection rate (%)")
+    ax.set_ylabel("detection rate (%), 95 % Wilson band")
     ax.set_ylim(-5, 105)
     ax.grid(alpha=0.3)
     if ax.lines:
@@ -116,7 +136,67 @@ def stage_table(board: dict) -> str:
     return "<h3>Per-stage time (ms per frame, as reported)</h3>" + _table(rows, columns, lambda row: row["metrics"])
 
 
-def page(board: dict, previews: list[str]) -> str:
+def _media_cell(media: dict | None) -> str:
+    e = html.escape
+    media = media or {"preview": None, "video": None}
+    if media["preview"]:
+        cell = (f"<a href='{e(media['preview'])}'><img class='thumb preview' src='{e(media['preview'])}' "
+                f"alt='frames of the clip with ground truth and boxes'></a><br>")
+    else:
+        cell = f"<span class='absent'>{e(NO_PREVIEW)}</span><br>"
+    if media["video"]:
+        return cell + f"<a class='video' href='{e(media['video'])}'>video (preview.mp4)</a>"
+    return cell + f"<span class='absent'>{e(NO_VIDEO)}</span>"
+
+
+def clip_section(board: dict, media: dict) -> str:
+    """The per-clip outcome table: clip, preview, conditions, and every adapter's outcome."""
+    e = html.escape
+    table = board.get("clip_table") or []
+    if not table:
+        return ""
+    rows = board["rows"]
+    parts = ["<h2>Per-clip outcomes</h2>",
+             "<p>Per adapter: the clip's outcome, time to the first correct box, the trial outcome and the reason. "
+             "Preview frames (the first clips, up to --previews): green: upper body of the signaller; grey: other "
+             "people; yellow: hands; blue: correct signal box; orange: on the signaller without a hand; red: false; "
+             "white: other tracks. A clip marked <span class='short'>short</span> is shorter than the periodicity "
+             "window.</p>",
+             "<table id='clips'><tr><th>clip</th><th>preview</th><th>conditions</th><th>kind</th>"
+             + "".join(f"<th>{e(display_name(row))}</th>" for row in rows) + "<th>notes</th></tr>"]
+    for entry in table:
+        kind = e(entry["kind"]) + (" <span class='short'>short</span>" if entry["short_for_window"] else "")
+        cells = [e(entry["clip"]), _media_cell(media.get(entry["clip"])), e(clip_conditions(entry)), kind]
+        for row in rows:
+            outcome = entry["outcomes"].get(row["adapter"])
+            cells.append(e(outcome_text(outcome)) if outcome else "not run")
+        cells.append(e("; ".join(entry["notes"])))
+        parts.append(f"<tr id='clip-{e(entry['clip'])}'>" + "".join(f"<td>{c}</td>" for c in cells) + "</tr>")
+    parts.append("</table>")
+    return "\n".join(parts)
+
+
+def paired_section(board: dict) -> str:
+    e = html.escape
+    sentences, comparisons = paired_lines(board)
+    parts = ["<h2>Paired comparisons (same clips)</h2>", "<div id='paired'>"]
+    parts += [f"<p>{e(s)}</p>" for s in sentences]
+    if comparisons:
+        parts.append("<table id='paired-table'><tr><th>metric</th><th>A</th><th>B</th><th>clips</th><th>A only</th>"
+                     "<th>B only</th><th>p</th><th>Holm p</th><th>real</th></tr>")
+        for c in comparisons[:PAIRED_SHOWN]:
+            parts.append(f"<tr><td>{e(CLIP_RATES[c['metric']].label)}</td><td>{e(c['a'])}</td><td>{e(c['b'])}</td>"
+                         f"<td>{c['clips']}</td><td>{c['a_only']}</td><td>{c['b_only']}</td><td>{c['p']:.3g}</td>"
+                         f"<td>{c['p_holm']:.3g}</td><td>{'yes' if c['real'] else 'no'}</td></tr>")
+        parts.append("</table>")
+        if len(comparisons) > PAIRED_SHOWN:
+            parts.append(f"<p>The smallest {PAIRED_SHOWN} p-values of {len(comparisons)}; every comparison is in "
+                         f"leaderboard.json (<code>paired</code>).</p>")
+    parts.append("</div>")
+    return "\n".join(parts)
+
+
+def page(board: dict, media: dict, sim_real: list[dict] = ()) -> str:
     e = html.escape
     parts = [f"<!doctype html><html><head><meta charset='utf-8'><title>wavebench: {e(board['suite'])}</title>",
              f"<style>{STYLE}</style></head><body>",
@@ -132,6 +212,9 @@ def page(board: dict, previews: list[str]) -> str:
         parts.append(f"<p>Rows marked <span class='badge'>upper bound</span> are not detectors: {UPPER_BOUND_NOTE}.</p>")
     parts.append("<p>DR / FDR / MR: Table II protocol on waving clips; FDR walk / run: Table III; "
                  "trial success: Table IV; definitions in docs/metrics.md.</p>")
+    parts.append("<ul class='notes' id='notes'>" + "".join(f"<li>{e(n)}</li>" for n in reading_notes(board)) + "</ul>")
+    parts.append(paired_section(board))
+    parts += [sim_real_html(c, board) for c in sim_real]
     for name, title, _ in PLOTS:
         parts.append(f"<h3>{e(title)}</h3><img class='plot' src='plots/{name}' alt='{e(title)}'>")
     parts.append(stage_table(board))
@@ -145,19 +228,35 @@ def page(board: dict, previews: list[str]) -> str:
         parts.append("<h2>Failed runs</h2><ul id='failures'>")
         parts += [f"<li>{e(a)} on {e(f['clip'])}: <b>{e(f['status'])}</b>: {e(f['reason'])}</li>" for a, f in failures]
         parts.append("</ul>")
-    if previews:
-        parts.append("<h2>Clip previews</h2><p>Green: upper body of the signaller; grey: other people; yellow: hands; "
-                     "blue: correct signal box; orange: on the signaller without a hand; red: false; white: other tracks.</p>")
-        parts += [f"<h3>{e(Path(p).stem)}</h3><img class='preview' src='{e(p)}' alt='preview {e(Path(p).stem)}'>" for p in previews]
+    parts.append(clip_section(board, media))
     parts.append("</body></html>")
     return "\n".join(parts)
+
+
+def copy_videos(out_dir: Path, truths) -> None:
+    """videos/<clip>.mp4: each clip folder's preview.mp4 (a hard link where it can be), for the
+    per-clip table's link. Large, and derived from the clips: results are committed without
+    them, and a page written without them says so in place of the link.
+    """
+    for truth in truths:
+        source = Path(truth.path) / "preview.mp4"
+        if not source.is_file():
+            continue
+        target = Path(out_dir) / "videos" / f"{truth.clip_id}.mp4"
+        target.parent.mkdir(parents=True, exist_ok=True)
+        tmp = target.with_name(f".{target.name}.tmp")
+        tmp.unlink(missing_ok=True)
+        try:
+            os.link(source, tmp)
+        except OSError:
+            shutil.copyfile(source, tmp)
+        os.replace(tmp, target)
 
 
 def write_page(board: dict, out_dir: Path) -> Path:
     out_dir = Path(out_dir)
     for name, _, plot in PLOTS:
         plot(board, out_dir / "plots" / name)
-    previews = [f"previews/{clip}.jpg" for clip in board["clips"] if (out_dir / "previews" / f"{clip}.jpg").exists()]
     path = out_dir / "index.html"
-    atomic_write_bytes(path, page(board, previews).encode())
+    atomic_write_bytes(path, page(board, clip_media(out_dir, board["clips"]), load_comparisons(out_dir)).encode())
     return path

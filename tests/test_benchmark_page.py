@@ -14,6 +14,10 @@ CHROMIUM = "/usr/bin/chromium"
 REPLY_TIMEOUT_S = 30
 PAGE_FACTS = """JSON.stringify({
   rows: [...document.querySelectorAll('#leaderboard tr')].map(r => [...r.cells].map(c => c.innerText.trim())),
+  clips: [...document.querySelectorAll('#clips tr')].map(r => [...r.cells].map(c => c.innerText.trim())),
+  links: [...document.querySelectorAll('#clips a')].map(a => a.getAttribute('href')),
+  notes: [...document.querySelectorAll('#notes li')].map(li => li.innerText),
+  paired: (document.querySelector('#paired') || {innerText: ''}).innerText,
   images: [...document.images].map(i => ({src: i.getAttribute('src'), complete: i.complete, width: i.naturalWidth})),
 })"""
 
@@ -105,7 +109,8 @@ def browser(tmp_path_factory):
 def test_leaderboard_page_shows_the_table_and_every_image_loads(tmp_path, browser):
     clips = tmp_path / "page-suite"
     clips.mkdir()
-    write_clip(clips, "wave", [Figure(1, "wave_both", 80, 90)], num_frames=12, fps=15.0)
+    wave = write_clip(clips, "wave", [Figure(1, "wave_both", 80, 90)], num_frames=12, fps=15.0)
+    (wave / "preview.mp4").write_bytes(b"not really a video")  # the clip folder's preview video
     write_clip(clips, "walk", [Figure(2, "walk", 20, 90, vx=2.0)], num_frames=12, fps=15.0,
                conditions={"altitude_m": 15.0, "light": "overcast", "shake": "high", "distractors": "walkers"})
     assert wavebench(["run", "--clips", str(clips), "--results", str(tmp_path / "results"), "--adapters", "oracle,null"]) == 0
@@ -115,8 +120,22 @@ def test_leaderboard_page_shows_the_table_and_every_image_loads(tmp_path, browse
     assert header[:4] == ["adapter", "DR", "FDR", "MR"]
     by_name = {row[0]: row for row in rows}
     assert set(by_name) == {"oracle upper bound", "null"}
-    assert by_name["oracle upper bound"][1:4] == ["100.0 %", "0.0 %", "0.0 %"]
-    assert by_name["null"][1] == "0.0 %"
+    # each rate: value, 95 % Wilson interval, (hits/clips)
+    assert by_name["oracle upper bound"][1:4] == ["100 % [21, 100] (1/1)", "0 % [0, 79] (0/1)", "0 % [0, 79] (0/1)"]
+    assert by_name["null"][1] == "0 % [0, 79] (0/1)"
+    assert any("Only 2 clips" in note for note in facts["notes"])
+    assert "No difference between detectors is shown to be real" in facts["paired"]
+
+    # the per-clip outcome table: one row per clip, an outcome per adapter, a warning for short clips
+    clip_header, *clip_rows = facts["clips"]
+    assert clip_header[:4] == ["clip", "preview", "conditions", "kind"] and "null" in clip_header
+    clip_rows = {row[0]: dict(zip(clip_header, row)) for row in clip_rows}
+    assert set(clip_rows) == {"wave", "walk"}
+    assert clip_rows["wave"]["oracle (upper bound)"].startswith("correct 0.00 s") and clip_rows["wave"]["null"] == "miss"
+    assert clip_rows["walk"]["kind"] == "no_signal short" and "periodicity window" in clip_rows["walk"]["notes"]
+    assert "altitude_m 15" in clip_rows["walk"]["conditions"]
+    assert "videos/wave.mp4" in facts["links"] and (out / "videos" / "wave.mp4").read_bytes() == b"not really a video"
+    assert "no video" in clip_rows["walk"]["preview"]  # the walk clip folder has no preview.mp4
     sources = {image["src"] for image in facts["images"]}
     assert {"plots/detection_vs_altitude.png", "plots/time_to_detection.png", "plots/runtime.png",
             "previews/wave.jpg", "previews/walk.jpg"} <= sources

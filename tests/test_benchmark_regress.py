@@ -30,7 +30,9 @@ def test_same_results_pass_and_a_drop_beyond_tolerance_fails(tmp_path, scored, c
     assert wavebench(["regress", "--clips", str(clips), "--results", str(results), "--baseline", same, "--no-run"]) == 0
     better = json.loads(json.dumps(board))
     null = next(row for row in better["rows"] if row["adapter"] == "null")
-    null["metrics"]["dr"] = TOLERANCES["dr"][1] + 0.01  # the baseline was better than now by more than the tolerance
+    oracle = next(row for row in better["rows"] if row["adapter"] == "oracle")
+    # the baseline's null found the wave (1/1): now it misses it, beyond the tolerance and the baseline's interval
+    null["metrics"]["dr"], null["metrics"]["rates"]["dr"] = oracle["metrics"]["dr"], oracle["metrics"]["rates"]["dr"]
     assert wavebench(["regress", "--clips", str(clips), "--results", str(results),
                       "--baseline", write_baseline(tmp_path / "better.json", better), "--no-run"]) == 1
     out = capsys.readouterr().out

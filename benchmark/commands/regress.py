@@ -62,8 +62,10 @@ def run(args) -> int:
               f"{baseline.get('suite_hash')} (the suite or the generator changed)", file=sys.stderr)
     findings = compare(baseline, current, args.runtime_tolerance)
     regressions = [f for f in findings if f.regressed]
-    for finding in findings if args.verbose else regressions:
+    changed = [f for f in findings if f.changed and not f.regressed]
+    for finding in findings if args.verbose else [f for f in findings if f.regressed or f.changed]:
         print(finding.line())
     print(f"wavebench regress: {len(regressions)} regression(s) in {len(findings)} comparisons "
-          f"against {args.baseline}")
+          f"against {args.baseline}" + (f"; {len(changed)} change(s) beyond the tolerance but within the "
+                                        f"baseline's 95 % interval (not flagged)" if changed else ""))
     return 1 if regressions else 0

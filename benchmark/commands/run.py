@@ -14,10 +14,23 @@ from ..truth import ClipError, find_clips, load_clip
 DEFAULT_RESULTS = Path("results")
 
 
+def suite_argument(text: str) -> str:
+    """--suite: a folder stands for its labels.yaml (a real suite, docs/real-footage.md)."""
+    path = Path(text)
+    if not path.is_dir():
+        return text
+    if (path / "labels.yaml").is_file():
+        return str(path / "labels.yaml")
+    raise argparse.ArgumentTypeError(f"{path}: a folder without labels.yaml (a real suite is a folder with "
+                                     f"labels.yaml, docs/real-footage.md; a synthetic suite is a YAML file)")
+
+
 def add_source_arguments(parser: argparse.ArgumentParser, results_default: Path = DEFAULT_RESULTS) -> None:
     """--suite / --clips and where results go (shared by run, leaderboard, regress)."""
     source = parser.add_mutually_exclusive_group(required=True)
-    source.add_argument("--suite", help="suite name (scenes/suites/NAME.yaml) or path; rendered via the cache")
+    source.add_argument("--suite", type=suite_argument,
+                        help="suite name (scenes/suites/NAME.yaml), suite file, or a real suite's folder "
+                             "(holding labels.yaml); rendered via the cache")
     source.add_argument("--clips", type=Path, help="a folder of clip folders (docs/dataset-format.md)")
     parser.add_argument("--name", help="suite name for --clips (default: the folder's name)")
     parser.add_argument("--results", type=Path, default=results_default,
@@ -68,9 +81,15 @@ def adapters_from(args):
     tokens = [t.strip() for t in args.adapters.split(",") if t.strip()]
     if not tokens:
         raise AdapterError("--adapters: give at least one adapter name")
-    if tokens == ["all"]:
-        tokens = registry.names()
-    return registry.resolve(tokens)
+    if "all" in tokens:  # every registered adapter, where 'all' stands, next to the others named
+        at = tokens.index("all")
+        tokens = tokens[:at] + registry.names() + [t for t in tokens[at + 1:] if t != "all"]
+    adapters, seen = [], set()
+    for adapter in registry.resolve(tokens):
+        if adapter.name not in seen:  # named twice (e.g. 'all' and a --register file): run once
+            seen.add(adapter.name)
+            adapters.append(adapter)
+    return adapters
 
 
 def score_and_publish(args, clips, suite, adapters) -> tuple[dict, Path, list[dict]]:
