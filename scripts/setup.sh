@@ -3,6 +3,8 @@
 # Debian packages (OpenCV for the C++ detector, chromium for the page test),
 # a Python 3.11 virtual environment in .venv with the project installed,
 # the CC0 MakeHuman assets in the cache, and the reference C++ detector built.
+# One line per step; each step's output goes to .cache/setup/<step>.log, and a failing
+# step prints its log (the last LOG_TAIL lines of it) and the log's path.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -10,15 +12,54 @@ APT_PACKAGES=(libopencv-dev cmake g++ make pkg-config chromium)
 PYTHON=${PYTHON:-python3.11}
 VENV=.venv
 CACHE=${WAVEBENCH_CACHE:-$PWD/.cache}
+LOGS="$CACHE/setup"
+LOG_TAIL=200
+mkdir -p "$LOGS"
+
+# step NAME DESCRIPTION COMMAND...: run COMMAND with its output in $LOGS/NAME.log
+step() {
+  local name=$1 what=$2 log="$LOGS/$1.log" started=$SECONDS
+  shift 2
+  printf 'setup: %s ... ' "$what"
+  if "$@" >"$log" 2>&1; then
+    echo "ok ($((SECONDS - started)) s)"
+  else
+    local status=$?
+    echo "FAILED (exit $status)"
+    local lines
+    lines=$(wc -l <"$log")
+    if [ "$lines" -gt "$LOG_TAIL" ]; then
+      echo "setup: the last $LOG_TAIL of $lines lines of $log:" >&2
+    else
+      echo "setup: $log:" >&2
+    fi
+    tail -n "$LOG_TAIL" "$log" >&2
+    echo "setup: $what failed; full log: $log" >&2
+    exit "$status"
+  fi
+}
+
+install_debian_packages() {
+  apt-get update -qq &&
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "$@"
+}
+
+install_python_packages() {
+  "$VENV/bin/pip" install -q --upgrade pip &&
+    "$VENV/bin/pip" install -e '.[test]'
+}
+
+build_reference_detector() {
+  cmake -S detector_adapters/reference_cpp -B build/reference_cpp -DCMAKE_BUILD_TYPE=Release &&
+    cmake --build build/reference_cpp -j 2
+}
 
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then
-  echo "setup: installing Debian packages: ${missing[*]}"
-  apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  step apt "installing Debian packages (${missing[*]})" install_debian_packages "${missing[@]}"
 fi
 
 if ! command -v "$PYTHON" >/dev/null; then
@@ -26,21 +67,17 @@ if ! command -v "$PYTHON" >/dev/null; then
   exit 1
 fi
 if [ ! -x "$VENV/bin/python" ]; then
-  echo "setup: creating $VENV"
-  "$PYTHON" -m venv "$VENV"
+  step venv "creating $VENV" "$PYTHON" -m venv "$VENV"
 fi
-stamp="$VENV/.installed-$(cat pyproject.toml | sha1sum | cut -c1-12)"
+stamp="$VENV/.installed-$(sha1sum <pyproject.toml | cut -c1-12)"
 if [ ! -f "$stamp" ]; then
-  echo "setup: installing Python packages (bpy is large; pip caches it)"
-  "$VENV/bin/pip" install -q --upgrade pip
-  "$VENV/bin/pip" install -q -e '.[test]'
+  step pip "installing Python packages (bpy is large; pip caches it)" install_python_packages
   rm -f "$VENV"/.installed-*
   touch "$stamp"
 fi
 
-"$VENV/bin/python" -m generator.assets fetch --cache "$CACHE"
+step assets "fetching the MakeHuman assets" "$VENV/bin/python" -m generator.assets fetch --cache "$CACHE"
 if [ -f detector_adapters/reference_cpp/CMakeLists.txt ]; then
-  cmake -S detector_adapters/reference_cpp -B build/reference_cpp -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build build/reference_cpp -j 2 >/dev/null
+  step cpp "building the reference C++ detector" build_reference_detector
 fi
-echo "setup: ready"
+echo "setup: ready (step logs in $LOGS/)"
