@@ -7,16 +7,24 @@ suites that share a clip share its folder, and a suite interrupted half-way resu
 the clips it had not finished (a folder without ``COMPLETE`` is never used). Each run
 also writes ``<cache>/suites/<name>/<suite hash>.json``, mapping the suite's clip ids to
 their folders and keys.
+
+A folder with ``COMPLETE`` is reused only after benchmark/clipcheck.py finds it whole: every
+frame annotations.json counts, annotations.json matching COMPLETE, and every file matching
+the checksums in ``<key>.sums.json`` (written when the clip is rendered, or when an older
+clip is first checked). A damaged clip is named on stderr and rendered again.
 """
 from __future__ import annotations
 
 import json
 import os
+import shutil
+import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from benchmark.executors import DEFAULT_RENDERER, RenderJob, RenderResult, is_complete, run_jobs
+from benchmark.clipcheck import checked_sums, clip_problem, sums_path
+from benchmark.executors import DEFAULT_RENDERER, RenderJob, RenderResult, is_complete, key_lock, run_jobs
 from benchmark.suites import Suite, SuiteClip
 from generator.api import RenderError
 
@@ -79,7 +87,7 @@ def render_suite(suite: Suite, executor: str = "local", workers: int = 1, preset
     folders = [root / key for key in keys]
     jobs: dict[str, RenderJob] = {}
     for clip, key, folder in zip(suite.clips, keys, folders):
-        if key not in jobs and not is_complete(folder):
+        if key not in jobs and not _reusable(clip, folder):
             jobs[key] = RenderJob(key=key, clip_id=clip.id, scene=str(clip.scene), overrides=clip.overrides,
                                   out_dir=str(folder), preset=effective_preset,
                                   expected_frames=expected_frames(clip), renderer=renderer)
@@ -87,14 +95,48 @@ def render_suite(suite: Suite, executor: str = "local", workers: int = 1, preset
     failures = [r for r in results if not r.ok]
     if failures:
         raise SuiteRenderError(sorted(failures, key=lambda r: keys.index(r.key)))
-    missing = [clip.id for clip, folder in zip(suite.clips, folders) if not is_complete(folder)]
-    if missing:
-        raise SuiteRenderError([RenderResult("", cid, False, False, 0.0, 0.0, "no complete clip after rendering")
-                           for cid in missing])
+    rendered_keys = {r.key for r in results if r.rendered}
+    broken = [(clip.id, _problem_after_render(folder, key in rendered_keys))
+              for clip, key, folder in zip(suite.clips, keys, folders)]
+    broken = [(cid, why) for cid, why in broken if why]
+    if broken:
+        raise SuiteRenderError([RenderResult("", cid, False, False, 0.0, 0.0, why) for cid, why in broken])
     write_manifest(suite, keys, folders, effective_preset, Path(cache_dir or default_cache_dir()))
     rendered = [r for r in results if r.rendered]
     return RenderReport(folders=folders, rendered=rendered, reused=len(suite.clips) - len(rendered),
                         seconds=time.monotonic() - start)
+
+
+def _reusable(clip: SuiteClip, folder: Path) -> bool:
+    """Whether a cached clip can be used as it is (benchmark/clipcheck.py); a damaged one is
+    named, removed and so rendered again."""
+    if not is_complete(folder):
+        return False
+    problem = clip_problem(folder)
+    if problem is None:
+        return True
+    print(f"wavebench: cached clip {clip.id} ({folder}): {problem}; rendering it again", file=sys.stderr, flush=True)
+    with key_lock(folder):
+        if folder.is_symlink():
+            folder.unlink()
+        else:
+            shutil.rmtree(folder, ignore_errors=True)
+        sums_path(folder).unlink(missing_ok=True)
+    return False
+
+
+def _problem_after_render(folder: Path, rendered_now: bool) -> str | None:
+    """Why a clip is unusable after rendering, or None; its checksums are recorded (anew
+    when it was just rendered, on first check for an older clip)."""
+    if not is_complete(folder):
+        return "no complete clip after rendering"
+    if rendered_now:
+        sums_path(folder).unlink(missing_ok=True)
+    problem = clip_problem(folder)
+    if problem:
+        return f"the clip is not whole after rendering: {problem}"
+    checked_sums(folder, record=True)
+    return None
 
 
 def write_manifest(suite: Suite, keys: list[str], folders: list[Path], preset: str | None,

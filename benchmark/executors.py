@@ -180,7 +180,7 @@ def run_jobs(jobs: list[RenderJob], executor: str = "local", workers: int = 1,
         return []
     bars = Progress(jobs, progress)
     try:
-        with _sigterm_as_interrupt():
+        with sigterm_as_interrupt():
             if executor == "local":
                 return list(_run_local(jobs, workers, bars))
             return list(_run_ray(jobs, workers, ray_address, bars))
@@ -189,7 +189,7 @@ def run_jobs(jobs: list[RenderJob], executor: str = "local", workers: int = 1,
 
 
 @contextmanager
-def _sigterm_as_interrupt():
+def sigterm_as_interrupt():
     """While rendering, SIGTERM stops the run like Ctrl-C (workers stopped, nothing left running)."""
     if threading.current_thread() is not threading.main_thread():
         yield

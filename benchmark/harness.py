@@ -1,8 +1,17 @@
 """Run adapters over clips, score each clip, write per-clip results (one process per clip).
 
+Before any adapter starts, every clip is checked (benchmark/clipcheck.py: COMPLETE,
+annotations.json, frame count, recorded checksums) and clip ids must be distinct; a
+problem is a ClipError naming the clip and why, and nothing is run. Each adapter run gets
+a private checked copy of the frames (benchmark/sandbox.py) and its own temporary working
+directory; a clip file that changed since the check is an error for that run
+(`clip_changed`), never scored.
+
 A failure of one adapter on one clip (crash, timeout, malformed output) is recorded in
 that clip's result with its reason and scored as "error"; the run goes on. An adapter
 whose `prepare` fails gets an error on every clip, and the other adapters still run.
+SIGTERM stops the run like Ctrl-C: the running adapters are killed, nothing is written
+for them.
 """
 from __future__ import annotations
 
@@ -15,12 +24,16 @@ from pathlib import Path
 
 from detector_adapters.base import Adapter
 
-from .results import RESULT_SCHEMA, atomic_write_json, clip_result_path, write_detections
+from .clipcheck import checked_sums, clip_problem
+from .executors import sigterm_as_interrupt
+from .results import RESULT_SCHEMA, write_result
 from .runner import NOT_STARTED, LiveProcesses, RunRecord, run_clip
+from .sandbox import ClipChanged, private_view
 from .scoring import error_score, score_clip
-from .truth import ClipTruth, check_complete, load_clip
+from .truth import ClipError, ClipTruth, check_complete, load_clip
 
 PREPARE_FAILED = "prepare_failed"
+CLIP_CHANGED = "clip_changed"
 
 
 @dataclass(frozen=True)
@@ -80,40 +93,67 @@ def _log(message: str) -> None:
     print(message, file=sys.stderr, flush=True)
 
 
+def load_clips(clip_dirs: list[Path]) -> list[tuple[ClipTruth, dict]]:
+    """(truth, checksums) of every clip, checked; raises ClipError naming the clip and why."""
+    loaded = []
+    first_folder: dict[str, Path] = {}
+    for folder in clip_dirs:
+        folder = Path(folder)
+        problem = clip_problem(folder)
+        if problem:
+            raise ClipError(f"clip folder {folder}: {problem}")
+        truth = load_clip(folder)
+        if truth.clip_id in first_folder:
+            raise ClipError(f"clip id '{truth.clip_id}' is used by two clip folders: "
+                            f"{first_folder[truth.clip_id]} and {folder}")
+        first_folder[truth.clip_id] = folder
+        loaded.append((truth, checked_sums(folder)))
+    return loaded
+
+
+def _run_in_view(adapter: Adapter, truth: ClipTruth, sums: dict, timeout_s, live) -> RunRecord:
+    """One adapter on a private checked copy of one clip's frames."""
+    try:
+        with private_view(truth.path, sums, with_truth=adapter.uses_ground_truth) as frames:
+            return run_clip(adapter, frames, truth.fps, truth.num_frames, timeout_s, live)
+    except ClipChanged as exc:
+        return RunRecord(CLIP_CHANGED, f"clip {truth.clip_id}: {exc}", None, 0.0, 0, "")
+
+
 def run_adapters(clip_dirs: list[Path], adapters: list[Adapter], out_dir: Path, suite: SuiteInfo,
                  timeout_s: float | None = None, jobs: int = 1) -> list[dict]:
     """Run every adapter on every clip; returns (and writes) the per-clip results."""
-    truths = [load_clip(path) for path in clip_dirs]
+    clips = load_clips(clip_dirs)
     results = []
     live, interrupted = LiveProcesses(), threading.Event()
-    for adapter in adapters:
-        failure = _prepare(adapter)
+    with sigterm_as_interrupt():
+        for adapter in adapters:
+            failure = _prepare(adapter)
 
-        def one(truth: ClipTruth, adapter=adapter, failure=failure) -> dict | None:
-            if failure:
-                record = RunRecord(PREPARE_FAILED, failure, None, 0.0, 0, "")
-            else:
-                record = run_clip(adapter, truth.path / "frames", truth.fps, truth.num_frames, timeout_s, live)
-            if interrupted.is_set():  # killed by the interrupt, not by its own fault: write nothing
-                return None
-            if record.status != NOT_STARTED and record.raw_output:
-                write_detections(out_dir, adapter.name, truth.clip_id, record.raw_output)
-            result = clip_result(suite, truth, adapter, record)
-            atomic_write_json(clip_result_path(out_dir, adapter.name, truth.clip_id), result)
-            status = record.status if record.ok else f"{record.status}: {record.reason}"
-            label = f"{adapter.name} (upper bound)" if adapter.uses_ground_truth else adapter.name
-            _log(f"  {label:<30} {truth.clip_id:<28} {result['score']['outcome']:<16} {status}")
-            return result
+            def one(clip: tuple, adapter=adapter, failure=failure) -> dict | None:
+                truth, sums = clip
+                if failure:
+                    record = RunRecord(PREPARE_FAILED, failure, None, 0.0, 0, "")
+                else:
+                    record = _run_in_view(adapter, truth, sums, timeout_s, live)
+                if interrupted.is_set():  # killed by the interrupt, not by its own fault: write nothing
+                    return None
+                result = clip_result(suite, truth, adapter, record)
+                write_result(out_dir, result, record.raw_output if record.status != NOT_STARTED else None)
+                status = record.status if record.ok else f"{record.status}: {record.reason}"
+                label = f"{adapter.name} (upper bound)" if adapter.uses_ground_truth else adapter.name
+                _log(f"  {label:<30} {truth.clip_id:<28} {result['score']['outcome']:<16} {status}")
+                return result
 
-        pool = ThreadPoolExecutor(max_workers=max(1, jobs))
-        try:
-            results += list(pool.map(one, truths))
-        except BaseException:
-            interrupted.set()
-            live.kill_all()
-            raise
-        finally:
-            pool.shutdown(wait=True)
+            pool = ThreadPoolExecutor(max_workers=max(1, jobs))
+            try:
+                results += list(pool.map(one, clips))
+            except BaseException:
+                interrupted.set()
+                live.kill_all()
+                raise
+            finally:
+                pool.shutdown(wait=True)
     return results
 
 

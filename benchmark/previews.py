@@ -6,6 +6,7 @@ orange when on the signaller without a hand, red when false; other tracks thin w
 """
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import cv2
@@ -17,12 +18,22 @@ from .scoring import CORRECT, FALSE, classify
 from .truth import ClipTruth
 
 TILE_WIDTH = 200
+DRAW_LIMIT = 4 * TILE_WIDTH  # tile pixels; anything farther is drawn at this distance
 SAMPLE_FRACTIONS = (0.25, 0.6, 0.95)
 COLOURS = {CORRECT: (255, 120, 0), FALSE: (0, 0, 255), "on_signaller": (0, 160, 255)}  # BGR
 
 
+def _coordinate(value: float, scale: float) -> int:
+    """A tile pixel coordinate, clamped to a few tile widths around the tile: OpenCV's
+    drawing overflows int32 on far-away points (a box of [-1e9, -1e9, 1e9, 1e9] is legal)."""
+    scaled = value * scale
+    if not math.isfinite(scaled):
+        return 0
+    return round(min(max(scaled, -DRAW_LIMIT), DRAW_LIMIT))
+
+
 def _point(xy, scale):
-    return (round(xy[0] * scale), round(xy[1] * scale))
+    return (_coordinate(xy[0], scale), _coordinate(xy[1], scale))
 
 
 def _draw_truth(image, persons, scale):

@@ -34,12 +34,13 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
+from benchmark.results import SAFE_NAME
 from generator import source_version
 from generator.spec_errors import SpecDocument, SpecError, load_yaml
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 SUITES_DIR = REPO_ROOT / "scenes" / "suites"
-CLIP_ID_PATTERN = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,127}$")
+CLIP_ID_PATTERN = SAFE_NAME
 SUITE_KEYS = {"name", "description", "preset", "clips", "paper", "definitions"}  # definitions: YAML anchors only
 CLIP_KEYS = {"id", "scene", "overrides", "tags"}
 SWEEP_KEYS = {"scene", "id", "overrides", "tags", "axes"}

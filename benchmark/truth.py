@@ -15,6 +15,8 @@ from typing import NamedTuple
 
 import numpy as np
 
+from .results import SAFE_NAME
+
 CONDITION_KEYS = ("altitude_m", "light", "shake", "distractors")
 SIGNAL_ACTION = "wave_both"
 
@@ -147,6 +149,10 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
     for key in ("fps", "num_frames", "frames"):
         if key not in ann:
             raise ClipError(f"{ann_path}: key '{key}' missing")
+    clip_id = ann.get("clip_id", clip_dir.name)
+    if not isinstance(clip_id, str) or not SAFE_NAME.match(clip_id):
+        raise ClipError(f"{ann_path}: key 'clip_id': must be letters, digits, '.', '_' or '-' "
+                        f"(no '/' or '..'), got {clip_id!r}")
     num_frames = int(ann["num_frames"])
     width, height = float(ann.get("width") or math.inf), float(ann.get("height") or math.inf)
     frames: list = [()] * num_frames
@@ -173,7 +179,7 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
         actions.add(labels["clip_action"])
     box_labels = labels.get("boxes", "all")
     return ClipTruth(
-        clip_id=str(ann.get("clip_id", clip_dir.name)), path=clip_dir, fps=float(ann["fps"]),
+        clip_id=clip_id, path=clip_dir, fps=float(ann["fps"]),
         width=int(ann.get("width", 0)), height=int(ann.get("height", 0)), num_frames=num_frames,
         conditions={k: (ann.get("conditions") or {}).get(k) for k in CONDITION_KEYS},
         generator_version=str(ann.get("generator_version", "?")),

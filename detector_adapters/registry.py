@@ -13,6 +13,8 @@ external command in any language registers through a small YAML file (docs/adapt
 from __future__ import annotations
 
 import importlib.metadata
+import math
+import re
 import shlex
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +27,13 @@ GROUP = "wavebench.adapters"
 YAML_KEYS = {"name", "version", "description", "command", "timeout_s", "env"}
 YAML_REQUIRED = ("name", "command")
 PLACEHOLDERS = ("{frames}", "{fps}", "{here}")
+NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_-]{0,127}$")  # adapter names are path components of results
+
+
+def valid_timeout(value) -> bool:
+    """A per-clip limit: a number of seconds above zero and finite (not .nan, .inf or a bool)."""
+    return (isinstance(value, (int, float)) and not isinstance(value, bool)
+            and math.isfinite(value) and value > 0)
 
 
 class AdapterError(ValueError):
@@ -73,7 +82,7 @@ def load_registration(path: str | Path) -> CommandAdapter:
         if key not in data:
             raise doc.error((), f"missing required key '{key}'")
     name = data["name"]
-    if not isinstance(name, str) or not name.replace("_", "").replace("-", "").isalnum():
+    if not isinstance(name, str) or not NAME.match(name):
         raise doc.error(("name",), f"must be a name of letters, digits, '_' or '-', got {name!r}")
     command = data["command"]
     if isinstance(command, str):
@@ -81,8 +90,8 @@ def load_registration(path: str | Path) -> CommandAdapter:
     if not isinstance(command, list) or not command or not all(isinstance(a, str) for a in command):
         raise doc.error(("command",), "must be a non-empty list of strings (or one shell-quoted string)")
     timeout = data.get("timeout_s")
-    if timeout is not None and (isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or timeout <= 0):
-        raise doc.error(("timeout_s",), f"must be a positive number of seconds, got {timeout!r}")
+    if timeout is not None and not valid_timeout(timeout):
+        raise doc.error(("timeout_s",), f"must be a positive finite number of seconds, got {timeout!r}")
     env = data.get("env")
     if env is not None and not (isinstance(env, dict) and all(isinstance(v, (str, int, float)) for v in env.values())):
         raise doc.error(("env",), "must map variable names to strings")
@@ -95,6 +104,15 @@ def load_registration(path: str | Path) -> CommandAdapter:
         timeout_s=float(timeout) if timeout is not None else None,
         env={k: str(v) for k, v in env.items()} if env else None,
     )
+
+
+def _check_class(name: str, where: str, cls: type) -> None:
+    """The facts the harness relies on: a name that is a path component, a valid timeout."""
+    if not NAME.match(name):
+        raise AdapterError(f"adapter '{name}' ({where}): the name must be letters, digits, '_' or '-'")
+    if cls.timeout_s is not None and not valid_timeout(cls.timeout_s):
+        raise AdapterError(f"adapter '{name}' ({where}): timeout_s must be a positive finite number "
+                           f"of seconds, got {cls.timeout_s!r}")
 
 
 class Registry:
@@ -136,6 +154,7 @@ class Registry:
         if cls.name and cls.name != name:
             raise AdapterError(f"adapter '{name}' ({entry.value}) calls itself '{cls.name}'; "
                                f"the entry-point name and the class's `name` must agree")
+        _check_class(name, entry.value, cls)
         adapter = cls()
         adapter.name = name
         return adapter

@@ -30,7 +30,7 @@ def clip_folder(tmp_path_factory):
     return root
 
 
-def script_adapter(tmp_path, name, body, timeout_s=None):
+def script_adapter(tmp_path, name, body, timeout_s=None, env=None):
     """A Python script speaking the protocol, registered by a YAML file; returns the YAML path."""
     script = tmp_path / f"{name}.py"
     script.write_text("import argparse, json, os, signal, sys, time, subprocess\n"
@@ -41,7 +41,8 @@ def script_adapter(tmp_path, name, body, timeout_s=None):
     yaml = tmp_path / f"{name}.yaml"
     extra = f"timeout_s: {timeout_s}\n" if timeout_s else ""
     yaml.write_text(f"name: {name}\nversion: '0.{len(name)}'\ncommand: ['{sys.executable}', '{{here}}/{name}.py']\n"
-                    f"env: {{PID_FILE: '{tmp_path}/{name}.pids'}}\n{extra}")
+                    f"env: {{PID_FILE: '{tmp_path}/{name}.pids', {', '.join(f'{k}: {v!r}' for k, v in (env or {}).items())}}}\n"
+                    f"{extra}")
     return yaml
 
 
@@ -105,8 +106,12 @@ def test_killed_garbage_and_hanging_adapters_cost_their_clips_only(tmp_path, cli
 
 
 ADVERSARIAL = """
-# Reads the truth (like the oracle) to place its boxes exactly where the protocol is tested.
-ann = json.loads((Path(args.frames).parent / "annotations.json").read_text())
+# Reads the truth to place its boxes exactly where the protocol is tested. The truth is not
+# next to the frames (they are a private copy): the test tells it where the clips are, and it
+# finds its clip by the bytes of the first frame.
+first = frames[0].read_bytes()
+folder = next(c for c in Path(os.environ["CLIPS"]).iterdir() if (c / "frames" / "000000.png").read_bytes() == first)
+ann = json.loads((folder / "annotations.json").read_text())
 clip = ann["clip_id"]
 lines = []
 for frame in ann["frames"]:
@@ -129,7 +134,7 @@ for record in lines:
 
 
 def test_adversarial_adapter_is_scored_as_the_protocol_says(tmp_path, clip_folder):
-    adversarial = script_adapter(tmp_path, "adversarial", ADVERSARIAL)
+    adversarial = script_adapter(tmp_path, "adversarial", ADVERSARIAL, env={"CLIPS": str(clip_folder)})
     assert wavebench(["run", "--clips", str(clip_folder), "--results", str(tmp_path / "r"),
                       "--adapters", str(adversarial)]) == 0
     results = {r["clip_id"]: r for r in load_clip_results(tmp_path / "r" / "mini")}
@@ -208,7 +213,7 @@ def test_demo_runs_every_shipped_adapter_and_leaves_out_one_that_cannot_load(cap
     assert "left out: adapter 'broken'" in capsys.readouterr().err
 
 
-def test_interrupting_a_run_kills_the_adapter_and_leaves_no_leaderboard(tmp_path, clip_folder):
+def test_interrupting_a_run_kills_the_adapter_and_keeps_the_earlier_leaderboard(tmp_path, clip_folder):
     import signal
     import subprocess
     hangs = script_adapter(tmp_path, "hangs", HANGS, timeout_s=60)
@@ -228,7 +233,7 @@ def test_interrupting_a_run_kills_the_adapter_and_leaves_no_leaderboard(tmp_path
     assert "interrupted" in run.stderr.read().decode()
     for pid in pid_file.read_text().split():
         assert not alive(int(pid))
-    assert not (out / "leaderboard.json").exists()
+    assert (out / "leaderboard.json").read_text() == "{}"  # no new leaderboard, the earlier one intact
 
 
 def test_an_adapter_that_cannot_prepare_costs_its_own_clips_only(tmp_path, clip_folder):

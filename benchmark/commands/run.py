@@ -5,10 +5,11 @@ import argparse
 import sys
 from pathlib import Path
 
-from detector_adapters.registry import AdapterError, Registry
+from detector_adapters.registry import AdapterError, Registry, valid_timeout
 
 from ..harness import SuiteInfo, describe_failures, hash_of_clips, run_adapters
 from ..publish import DEFAULT_MAX_PREVIEWS, publish
+from ..results import SAFE_NAME
 from ..truth import ClipError, find_clips, load_clip
 
 DEFAULT_RESULTS = Path("results")
@@ -60,7 +61,11 @@ def resolve_source(args, render: bool = True) -> tuple[list[Path], SuiteInfo]:
     """
     if args.clips is not None:
         clips = find_clips(args.clips)
-        return clips, SuiteInfo(args.name or args.clips.resolve().name, hash_of_clips(clips))
+        name = args.name or args.clips.resolve().name
+        if not SAFE_NAME.match(name):
+            raise ClipError(f"--clips {args.clips}: suite name {name!r} is not letters, digits, '.', '_' or '-'; "
+                            f"give one with --name")
+        return clips, SuiteInfo(name, hash_of_clips(clips))
     try:
         from .. import suites
     except ModuleNotFoundError as exc:
@@ -93,24 +98,30 @@ def adapters_from(args):
 
 
 def score_and_publish(args, clips, suite, adapters) -> tuple[dict, Path, list[dict]]:
+    """Run and publish. The previous leaderboard stays until the new one replaces it (an
+    interrupted run leaves it as it was); raises ClipError before any adapter starts."""
     out_dir = args.results / suite.name
-    for stale in ("leaderboard.json", "leaderboard.md"):  # an interrupted run leaves no leaderboard
-        (out_dir / stale).unlink(missing_ok=True)
     results = run_adapters(clips, adapters, out_dir, suite, timeout_s=args.timeout, jobs=args.jobs)
-    board, page = publish(out_dir, suite.name, suite.hash, [load_clip(c) for c in clips], args.previews)
+    board, page = publish(out_dir, suite.name, suite.hash, [load_clip(c) for c in clips], args.previews, results)
     return board, page, results
+
+
+def check_timeout(args) -> None:
+    if args.timeout is not None and not valid_timeout(args.timeout):
+        raise AdapterError(f"--timeout: must be a positive finite number of seconds, got {args.timeout!r}")
 
 
 def run(args) -> int:
     try:
+        check_timeout(args)
         clips, suite = resolve_source(args)
         adapters = adapters_from(args)
+        print(f"wavebench run: suite {suite.name} ({suite.hash}), {len(clips)} clips, "
+              f"adapters {', '.join(a.name for a in adapters)}", file=sys.stderr)
+        board, page, results = score_and_publish(args, clips, suite, adapters)
     except (ClipError, AdapterError) as exc:
         print(f"wavebench run: {exc}", file=sys.stderr)
         return 2
-    print(f"wavebench run: suite {suite.name} ({suite.hash}), {len(clips)} clips, "
-          f"adapters {', '.join(a.name for a in adapters)}", file=sys.stderr)
-    board, page, results = score_and_publish(args, clips, suite, adapters)
     print((args.results / suite.name / "leaderboard.md").read_text())
     for line in describe_failures(results):
         print(f"wavebench run: failed: {line}", file=sys.stderr)
