@@ -28,6 +28,19 @@ std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) const {
         if (params_.fast_min_threshold == 0 || enough || threshold <= params_.fast_min_threshold) break;
         threshold = std::max(params_.fast_min_threshold, threshold / 2);
     }
+    if (params_.corner_order == "library") {
+        // The library's selection: libstdc++'s std::sort of FAST's output by response
+        // alone (ties keep whatever order introsort leaves), only when there are too many.
+        if (static_cast<int>(keypoints.size()) > params_.max_features) {
+            std::sort(keypoints.begin(), keypoints.end(),
+                      [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+            keypoints.resize(params_.max_features);
+        }
+        std::vector<cv::Point2f> corners;
+        corners.reserve(keypoints.size());
+        for (const auto& k : keypoints) corners.push_back(k.pt);
+        return corners;
+    }
     // Strongest first; ties broken by position, a total order, so selecting the best
     // max_features and sorting only those gives the same list as sorting everything.
     const auto stronger = [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
@@ -66,7 +79,7 @@ FeatureMatches FeatureTracker::track(const cv::Mat& grey) {
                                      params_.lk_levels, criteria);
         const cv::Rect2f frame(0, 0, static_cast<float>(grey.cols), static_cast<float>(grey.rows));
         for (size_t i = 0; i < next.size(); ++i) {
-            if (!status[i] || !frame.contains(next[i])) continue;
+            if (!status[i] || (!params_.lk_keep_outside && !frame.contains(next[i]))) continue;
             matches.prev.push_back(prev_corners_[i]);
             matches.cur.push_back(next[i]);
         }

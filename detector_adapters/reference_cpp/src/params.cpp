@@ -116,6 +116,7 @@ void require(bool condition, const string& origin, const string& key, const stri
 }  // namespace
 
 void Params::validate(const string& where) const {
+    require_one_of(where, "corner_order", corner_order, {"strongest", "library"});
     require_one_of(where, "motion_accumulation", motion_accumulation, {"16bit", "8bit_signed"});
     require_one_of(where, "dbscan_normalise", dbscan_normalise, {"minmax", "image"});
     require_one_of(where, "dbscan_metric", dbscan_metric, {"l1", "l2"});
@@ -123,6 +124,7 @@ void Params::validate(const string& where) const {
     require_one_of(where, "kalman_model", kalman_model, {"acceleration", "velocity"});
     require_one_of(where, "kalman_anchor", kalman_anchor, {"centre", "top_left"});
     require_one_of(where, "assign_to", assign_to, {"prediction", "last_box"});
+    require_one_of(where, "new_tracks", new_tracks, {"unmatched", "outside_gate"});
     require_one_of(where, "detrend", detrend, {"linear", "mean"});
     require_one_of(where, "spectrum", spectrum, {"power", "magnitude"});
     require_one_of(where, "significance_test", significance_test, {"fisher", "exp_approx"});

@@ -43,6 +43,8 @@ bool SalientDetector::keep(const Box& b, double mean_motion) const {
 }
 
 bool SalientDetector::moving(const cv::Point2f& p, const EgoMotion& motion, const MotionImage& d) const {
+    if (params_.integer_geometry)
+        return d.at(cv::Point2d(std::round(p.x), std::round(p.y))) >= params_.member_min_motion;
     return d.at(apply_homography(motion.t_to_prev, cv::Point2d(p.x, p.y))) >= params_.member_min_motion;
 }
 
@@ -68,8 +70,27 @@ std::vector<int> SalientDetector::cluster(const std::vector<cv::Point2f>& points
     return dbscan(normalised_points, options);
 }
 
+std::optional<Observation> SalientDetector::observe_integer(const Box& members, const MotionImage& d,
+                                                            cv::Size frame) const {
+    // The members' box clamped to [0, W-1] x [0, H-1] (corners, as the library clamps), tested,
+    // then inflated about its corner in integers (truncated) and clamped to the frame.
+    const Box r{std::clamp(members.x0, 0.0, frame.width - 1.0), std::clamp(members.y0, 0.0, frame.height - 1.0),
+                std::clamp(members.x1, 0.0, frame.width - 1.0), std::clamp(members.y1, 0.0, frame.height - 1.0)};
+    const double mean_motion = d.mean_in(r);
+    if (!keep(r, mean_motion)) return std::nullopt;
+    const int w = static_cast<int>(r.width()), h = static_cast<int>(r.height());
+    const int x = static_cast<int>(r.x0 - params_.box_inflate_w / 2 * w);
+    const int y = static_cast<int>(r.y0 - params_.box_inflate_h / 2 * h);
+    const int grown_w = static_cast<int>(w * (1 + params_.box_inflate_w));
+    const int grown_h = static_cast<int>(h * (1 + params_.box_inflate_h));
+    const Box b{std::clamp<double>(x, 0, frame.width), std::clamp<double>(y, 0, frame.height),
+                std::clamp<double>(x + grown_w, 0, frame.width), std::clamp<double>(y + grown_h, 0, frame.height)};
+    return Observation{b, mean_motion};
+}
+
 std::optional<Observation> SalientDetector::observe(const Box& members, const EgoMotion& motion,
                                                     const MotionImage& d, cv::Size frame) const {
+    if (params_.integer_geometry) return observe_integer(members, d, frame);
     const double mean_motion = d.mean_in(apply_homography(motion.t_to_prev, members));
     if (!keep(members, mean_motion)) return std::nullopt;
     const double grow_w = members.width() * params_.box_inflate_w / 2;

@@ -33,6 +33,8 @@ public:
                                        cv::Size frame) const;
 
 private:
+    // observe() with integer_geometry: the library's cv::Rect arithmetic.
+    std::optional<Observation> observe_integer(const Box& members, const MotionImage& d, cv::Size frame) const;
     // The points DBSCAN sees: all tracked features, or only outliers / moving ones.
     std::vector<cv::Point2f> candidates(const FeatureMatches& matches, const EgoMotion& motion,
                                         const MotionImage& d) const;

@@ -1,5 +1,6 @@
 #include "track_bank.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "hungarian.hpp"
@@ -21,6 +22,15 @@ Box TrackBank::box_of(const Track& track) const {
     const cv::Mat& s = track.filter.statePost;
     const double x = s.at<double>(0), y = s.at<double>(1);
     const double w = s.at<double>(size_index_), h = s.at<double>(size_index_ + 1);
+    if (params_.integer_geometry) {
+        // cv::Rect(x, y, w, h) of the state, each truncated, then clamped to the frame.
+        const cv::Point2d a = params_.kalman_anchor == "centre" ? cv::Point2d(x - w / 2, y - h / 2) : cv::Point2d(x, y);
+        const int xi = static_cast<int>(a.x), yi = static_cast<int>(a.y);
+        const int wi = static_cast<int>(w), hi = static_cast<int>(h);
+        const auto clamp_x = [this](int v) { return static_cast<double>(std::clamp(v, 0, frame_.width)); };
+        const auto clamp_y = [this](int v) { return static_cast<double>(std::clamp(v, 0, frame_.height)); };
+        return {clamp_x(xi), clamp_y(yi), clamp_x(xi + wi), clamp_y(yi + hi)};
+    }
     if (params_.kalman_anchor == "centre") return {x - w / 2, y - h / 2, x + w / 2, y + h / 2};
     return {x, y, x + w, y + h};
 }
@@ -83,7 +93,9 @@ std::vector<std::vector<double>> TrackBank::costs(const std::vector<Observation>
     for (size_t r = 0; r < tracks_.size(); ++r) {
         const Box reference = params_.assign_to == "prediction" ? box_of(tracks_[r]) : tracks_[r].last_box;
         for (size_t c = 0; c < observations.size(); ++c) {
-            const cv::Point2d d = reference.centre() - observations[c].box.centre();
+            const cv::Point2d d = params_.integer_geometry
+                                      ? integer_centre(reference) - integer_centre(observations[c].box)
+                                      : reference.centre() - observations[c].box.centre();
             double value = params_.assign_cost_offset + std::sqrt(d.x * d.x + d.y * d.y);
             if (params_.assign_cost_integer) value = std::floor(value);
             cost[r][c] = value;
@@ -92,7 +104,57 @@ std::vector<std::vector<double>> TrackBank::costs(const std::vector<Observation>
     return cost;
 }
 
+cv::Point2d TrackBank::integer_centre(const Box& b) {
+    const int x = static_cast<int>(b.x0), y = static_cast<int>(b.y0);
+    return {static_cast<double>(x + static_cast<int>(b.width()) / 2), static_cast<double>(y + static_cast<int>(b.height()) / 2)};
+}
+
+std::vector<char> TrackBank::assign_outside_gate(const std::vector<Observation>& observations) {
+    std::vector<char> fate(observations.size(), kStartsTrack);
+    if (tracks_.empty()) return fate;
+    const auto cost = costs(observations);
+    // Candidates: tracks and observations with at least one pair under the gate; only they
+    // enter the assignment. An observation no track could match starts a track.
+    std::vector<int> rows, cols;
+    for (size_t r = 0; r < tracks_.size(); ++r)
+        for (size_t c = 0; c < observations.size(); ++c)
+            if (cost[r][c] < params_.assign_max_cost) {
+                rows.push_back(static_cast<int>(r));
+                break;
+            }
+    for (size_t c = 0; c < observations.size(); ++c)
+        for (size_t r = 0; r < tracks_.size(); ++r)
+            if (cost[r][c] < params_.assign_max_cost) {
+                cols.push_back(static_cast<int>(c));
+                fate[c] = kUnused;
+                break;
+            }
+    const double blocked = 1e9;
+    std::vector<std::vector<double>> gated(rows.size(), std::vector<double>(cols.size()));
+    for (size_t i = 0; i < rows.size(); ++i)
+        for (size_t j = 0; j < cols.size(); ++j) {
+            const double c = cost[rows[i]][cols[j]];
+            gated[i][j] = c >= params_.assign_max_cost ? blocked : c;
+        }
+    const std::vector<int> match = hungarian(gated);
+    std::vector<char> matched(tracks_.size(), 0);
+    for (size_t i = 0; i < rows.size(); ++i) {
+        if (match[i] < 0) continue;
+        const int r = rows[i], c = cols[match[i]];
+        if (cost[r][c] < params_.assign_max_cost) {
+            tracks_[r].filter.correct(measurement(observations[c].box));
+            matched[r] = 1;
+            fate[c] = kUsed;
+        } else {
+            fate[c] = kStartsTrack;  // paired above the gate: the library lets it start a track
+        }
+    }
+    for (size_t r = 0; r < tracks_.size(); ++r) tracks_[r].misses = matched[r] ? 0 : tracks_[r].misses + 1;
+    return fate;
+}
+
 std::vector<char> TrackBank::assign(const std::vector<Observation>& observations) {
+    if (params_.new_tracks == "outside_gate") return assign_outside_gate(observations);
     const auto cost = costs(observations);
     std::vector<std::vector<double>> gated = cost;
     const double blocked = 1e9;  // pairs at or above the gate: never preferred over free rows
@@ -101,13 +163,13 @@ std::vector<char> TrackBank::assign(const std::vector<Observation>& observations
             if (c >= params_.assign_max_cost) c = blocked;
     const std::vector<int> match = hungarian(gated);
 
-    std::vector<char> observation_used(observations.size(), 0);
+    std::vector<char> observation_used(observations.size(), kStartsTrack);
     for (size_t r = 0; r < tracks_.size(); ++r) {
         const int c = match[r];
         if (c >= 0 && cost[r][c] < params_.assign_max_cost) {
             tracks_[r].filter.correct(measurement(observations[c].box));
             tracks_[r].misses = 0;
-            observation_used[c] = 1;
+            observation_used[c] = kUsed;
         } else {
             ++tracks_[r].misses;
         }
@@ -124,17 +186,18 @@ void TrackBank::delete_stale() {
 
 void TrackBank::update(const std::vector<Observation>& observations, const cv::Matx33d& t_to_prev,
                        double dt, const MotionImage& d) {
+    frame_ = d.image().size();
     const cv::Matx33d prev_to_t = t_to_prev.inv();
     for (auto& track : tracks_) warp_and_predict(track, prev_to_t, dt);
-    const std::vector<char> observation_used = assign(observations);
+    const std::vector<char> fate = assign(observations);
     if (params_.timeout_every_frame || !observations.empty()) delete_stale();
     for (size_t c = 0; c < observations.size(); ++c)
-        if (!observation_used[c]) tracks_.push_back(make_track(observations[c].box));
+        if (fate[c] == kStartsTrack) tracks_.push_back(make_track(observations[c].box));
 
     for (auto& track : tracks_) {
         const Box box = box_of(track);
         track.last_box = box;
-        track.signal.push_back(d.mean_in(apply_homography(t_to_prev, box)));
+        track.signal.push_back(d.mean_in(params_.integer_geometry ? box : apply_homography(t_to_prev, box)));
         track.centres.push_back(box.centre());
         while (static_cast<int>(track.signal.size()) > window_) track.signal.pop_front();
         while (static_cast<int>(track.centres.size()) > window_) track.centres.pop_front();

@@ -36,8 +36,13 @@ public:
     Box box_of(const Track& track) const;  // from the filter's current state
 
 private:
-    // Matches observations to tracks and corrects the matched ones; true = observation used.
+    // What assign() decided for an observation.
+    static constexpr char kStartsTrack = 0, kUsed = 1, kUnused = 2;
+    // Matches observations to tracks, corrects the matched ones and counts the misses;
+    // returns each observation's fate (kUsed, kStartsTrack, or kUnused with new_tracks = outside_gate).
     std::vector<char> assign(const std::vector<Observation>& observations);
+    std::vector<char> assign_outside_gate(const std::vector<Observation>& observations);
+    static cv::Point2d integer_centre(const Box& b);  // x + w/2, y + h/2 in integers (cv::Rect's)
     void delete_stale();  // tracks unmatched for more than track_timeout_frames
     void warp_and_predict(Track& track, const cv::Matx33d& prev_to_t, double dt) const;
     std::vector<std::vector<double>> costs(const std::vector<Observation>& observations) const;
@@ -51,6 +56,7 @@ private:
     int state_size_;
     int size_index_;  // index of w in the state; h follows
     int next_id_ = 1;
+    cv::Size frame_;  // the motion image's size, for integer_geometry's clamping
     std::vector<Track> tracks_;
 };
 

@@ -3,7 +3,8 @@
 // assignment (hand-made matrices, and == exhaustive search), the significance test
 // (closed forms), the homography chain (composition and LMedS estimation with outliers),
 // the box tests before inflation, the motion sum's saturation, the FAST threshold, the
-// window length, the track timeout and the presets. Exit status 0 = all passed.
+// window length, the track timeout, the library's corner order, LK matches outside the
+// frame, integer boxes, which observations start tracks, and the presets. Exit status 0 = all passed.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -411,6 +412,115 @@ void test_timeout_on_frames_without_observations() {
     }
 }
 
+void test_corner_order_library() {
+    // Textured noise: FAST finds far more corners than max_features, with tied responses.
+    cv::Mat img(120, 160, CV_8U);
+    cv::RNG rng(3);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+    std::vector<cv::KeyPoint> fast;
+    cv::FAST(img, fast, 30, true);
+    Params p;
+    p.max_features = 100;
+    p.corner_order = "library";
+    check(static_cast<int>(fast.size()) > p.max_features, "corner test image has > 100 FAST corners");
+    // Tracking a frame into itself returns the previous frame's corners, in their order.
+    const auto corners_of = [&img](const Params& q) {
+        FeatureTracker tracker(q, true);
+        tracker.track(img);
+        return tracker.track(img).prev;
+    };
+    std::vector<cv::KeyPoint> sorted = fast;
+    std::sort(sorted.begin(), sorted.end(),
+              [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+    const std::vector<cv::Point2f> library = corners_of(p);
+    bool same = library.size() == 100u;
+    for (size_t i = 0; same && i < library.size(); ++i) same = library[i] == sorted[i].pt;
+    check(same, "corner_order library: std::sort by response of FAST's output, first 100");
+    p.max_features = static_cast<int>(fast.size()) + 1;
+    const std::vector<cv::Point2f> all = corners_of(p);
+    same = all.size() == fast.size();
+    for (size_t i = 0; same && i < all.size(); ++i) same = all[i] == fast[i].pt;
+    check(same, "corner_order library: FAST's own order when there are not too many");
+    Params ours;
+    ours.max_features = 100;
+    const std::vector<cv::Point2f> strongest = corners_of(ours);
+    check(strongest.size() == 100u && strongest != library, "corner_order strongest: ties ordered by position instead");
+}
+
+void test_lk_keep_outside() {
+    // A textured frame, then the same shifted 6 px left: corners within 6 px of the left
+    // edge move outside it, and LK still reports most of them found.
+    cv::Mat img(120, 160, CV_8U);
+    cv::RNG rng(5);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+    cv::GaussianBlur(img, img, cv::Size(3, 3), 0);
+    cv::Mat shifted;
+    const cv::Matx23d left(1, 0, -6, 0, 1, 0);
+    cv::warpAffine(img, shifted, left, img.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    const auto matches_of = [&](bool keep) {
+        Params p;
+        p.max_features = 2000;
+        p.lk_keep_outside = keep;
+        FeatureTracker tracker(p, true);
+        tracker.track(img);
+        return tracker.track(shifted);
+    };
+    const FeatureMatches dropped = matches_of(false), kept = matches_of(true);
+    const auto outside = [](const FeatureMatches& m) {
+        return std::count_if(m.cur.begin(), m.cur.end(), [](const cv::Point2f& q) { return q.x < 0; });
+    };
+    check(outside(dropped) == 0, "lk_keep_outside false: no match outside the frame");
+    check(outside(kept) > 0 && kept.cur.size() == dropped.cur.size() + outside(kept),
+          "lk_keep_outside true: the same matches plus those outside the frame");
+}
+
+void test_integer_geometry() {
+    Params p;
+    p.box_size_test = "sides";
+    p.box_inflate_w = 0.75;
+    p.box_inflate_h = 0.5;
+    p.integer_geometry = true;
+    MotionImage d(p, true);
+    make_block_motion(d);
+    const SalientDetector salient(p, false);
+    const EgoMotion still;
+    const cv::Size frame(320, 240);
+    // 30x50 at (45, 35): x = int(45 - 0.375 * 30) = 33, w = int(30 * 1.75) = 52, y = 22, h = 75.
+    const auto kept = salient.observe(Box{45, 35, 75, 85}, still, d, frame);
+    check(kept && kept->box.x0 == 33 && kept->box.y0 == 22 && kept->box.x1 == 85 && kept->box.y1 == 97,
+          "integer_geometry: inflation truncated as cv::Rect's");
+    // In a 70x80 frame: x = int(45 - 7.5) = 37, x + w = 37 + 35 = 72 -> 70; y = 25, y + h = 85 -> 80.
+    const auto corner = salient.observe(Box{45, 35, 65, 75}, still, d, cv::Size(70, 80));
+    check(corner && corner->box.x0 == 37 && corner->box.y0 == 25 && corner->box.x1 == 70 && corner->box.y1 == 80,
+          "integer_geometry: inflated box clamped to the frame");
+    // A track's box: the state's x, y, w, h truncated, then clamped to the frame.
+    p.kalman_model = "velocity";
+    p.kalman_anchor = "top_left";
+    TrackBank bank(p, 100);
+    bank.update({{Box{300.5, 200.7, 330.9, 250.2}, 200}}, cv::Matx33d::eye(), 0.002, d);
+    const Box b = bank.box_of(bank.tracks()[0]);
+    check(b.x0 == 300 && b.y0 == 200 && b.x1 == 320 && b.y1 == 240, "integer_geometry: track box truncated, clamped");
+}
+
+void test_new_tracks_outside_gate() {
+    for (const char* policy : {"unmatched", "outside_gate"}) {
+        Params p;
+        p.new_tracks = policy;
+        MotionImage d(p, true);
+        make_block_motion(d);
+        TrackBank bank(p, 100);
+        const cv::Matx33d still = cv::Matx33d::eye();
+        bank.update({{Box{50, 40, 80, 90}, 200}}, still, 0.04, d);
+        // Two observations within the gate of the one track, one far outside it.
+        bank.update({{Box{52, 40, 82, 90}, 200}, {Box{70, 40, 100, 90}, 200}, {Box{250, 150, 280, 200}, 200}},
+                    still, 0.04, d);
+        const bool library = std::string(policy) == "outside_gate";
+        check(bank.tracks().size() == (library ? 2u : 3u),
+              std::string("new_tracks ") + policy + ": " + std::to_string(bank.tracks().size()) + " tracks");
+        check(bank.tracks()[0].misses == 0, std::string("new_tracks ") + policy + ": the track is matched");
+    }
+}
+
 void test_presets() {
     Params p;
     apply_preset(p, "original_pelican");
@@ -444,6 +554,10 @@ int main() {
     test_fast_threshold();
     test_window_length();
     test_timeout_on_frames_without_observations();
+    test_corner_order_library();
+    test_lk_keep_outside();
+    test_integer_geometry();
+    test_new_tracks_outside_gate();
     test_presets();
     std::printf("%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
