@@ -155,11 +155,14 @@ def read_detection_lines(out_dir: Path, adapter: str, clip_id: str) -> list[str]
 def _recorded_result(path: Path, entries: dict) -> dict | None:
     """The result in `path` when the ledger records its exact bytes under its own name."""
     key = _entry_key(path.parent.name, path.stem)
-    data = path.read_bytes()
+    try:
+        data = path.read_bytes()
+    except OSError:  # a folder or an unreadable file under a result's name
+        return None
     if (entries.get(key) or {}).get("result") != _sha256(data):
         return None
     result = json.loads(data)
-    if result.get("schema") != RESULT_SCHEMA or _entry_key(result.get("adapter"), result.get("clip_id")) != key:
+    if not isinstance(result, dict) or result.get("schema") != RESULT_SCHEMA or _entry_key(result.get("adapter"), result.get("clip_id")) != key:
         return None
     return result
 

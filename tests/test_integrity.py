@@ -123,6 +123,7 @@ for path in (clips / "null").glob("*.json"):
     changed = json.loads(path.read_text())
     changed["score"]["outcome"] = "correct"
     path.write_text(json.dumps(changed))
+(clips / "forged" / "a-folder.json").mkdir(exist_ok=True)
 """ + EMPTY_LINES
 
 
@@ -134,7 +135,7 @@ def test_result_files_the_harness_did_not_write_never_reach_the_leaderboard(tmp_
     assert sorted(rows) == ["forge", "null", "oracle"]
     assert rows["null"]["metrics"]["dr"] == 0.0 and rows["null"]["metrics"]["clips"] == 2
     err = capsys.readouterr().err
-    assert "left out 2 result file(s) the harness did not write" in err and "clips/forged/walk.json" in err
+    assert "left out 3 result file(s) the harness did not write" in err and "clips/forged/walk.json" in err
     assert "restored 2 result file(s) of this run" in err and "clips/null/walk.json" in err
     adapters = {r["adapter"] for r in load_clip_results(results / "mini")}
     assert "forged" not in adapters

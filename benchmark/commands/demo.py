@@ -67,7 +67,11 @@ def run(args) -> int:
         return 2
     args.jobs, args.previews = 1, len(clips)
     adapters = shipped_adapters(Registry())
-    board, page, results = score_and_publish(args, clips, suite, adapters)
+    try:
+        board, page, results = score_and_publish(args, clips, suite, adapters)
+    except ClipError as exc:  # a clip that fails its checks, before any adapter runs
+        print(f"wavebench demo: {exc}", file=sys.stderr)
+        return 2
     print((args.results / suite.name / "leaderboard.md").read_text())
     for line in describe_failures(results):
         print(f"wavebench demo: failed: {line}", file=sys.stderr)
