@@ -1,6 +1,6 @@
 # Table IV analogue, mini: 6 of the 22 trials (1, 2, 4, 10, 14, 18: every condition, altitude
-# and distractor kind), each a still leg and a waving leg without the retry leg (24 s at
-# 640x480, 15 fps; the same legs, layout and script as uav-trials).
+# and distractor kind), each a still leg and a waving leg (24 s at 640x480, 15 fps): the
+# same clips as in uav-trials, so they share its cache entries.
 # Generated from Table IV of the paper (one clip per trial row): condition C1-C4 (location,
 # time of day, sky), altitude, subject (1 or 0) and distractors ((w) walking, (r) running).
 # Script (Sec. IV-B): distractors act the whole time, at least 4 m from the subject; the

@@ -1,5 +1,9 @@
-# Table IV analogue at the paper's size: the 22 field trials, each a still leg, a waving leg
-# and one retry leg (10 m legs at 1.25 m/s with 1.5 s hovers, 36 s at 640x480, 15 fps).
+# Table IV analogue at the paper's size: the 22 field trials, each a still leg and a waving
+# leg (10 m legs at 1.25 m/s with 1.5 s hovers, 24 s at 640x480, 15 fps). The paper allowed
+# retries (5 of its successes took one more traversal); a retry leg would make each clip 36 s
+# and the suite ~2 h of rendering on two cores, so success here means found in the first
+# waving leg: stricter than the paper's. uav-trials-mini is 6 of these clips, unchanged, so
+# its clips come from the same cache entries.
 # Generated from Table IV of the paper (one clip per trial row): condition C1-C4 (location,
 # time of day, sky), altitude, subject (1 or 0) and distractors ((w) walking, (r) running).
 # Script (Sec. IV-B): distractors act the whole time, on paths outside the subject's part of
@@ -8,7 +12,7 @@
 # the return leg (t = 12 s). 15 fps (the paper's camera ran at 30) halves the render cost;
 # the detectors' window is still 4 s. Tags keep the paper's number of tries and outcome.
 name: uav-trials
-description: "Table IV analogue at the paper's size: the 22 field trials, each a still leg, a waving leg and one retry leg (10 m legs at 1.25 m/s, 36 s at 640x480, 15 fps)"
+description: "Table IV analogue at the paper's size: the 22 field trials, each a still leg and a waving leg, no retry leg (10 m legs at 1.25 m/s, 24 s at 640x480, 15 fps)"
 preset: final
 paper: {table: IV, trials: 22, success_rate: 0.818, false_positive_trials: 0}
 clips:
@@ -17,7 +21,7 @@ clips:
     tags: {trial: 1, condition: C1, subjects: 1, distractors: 'none', altitude_m: 10, paper_tries: 1, paper_outcome: Success}
     overrides:
       seed: 1001
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 10.0}
       actors:
         - {id: 1, position: [-1.5, 0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -26,7 +30,7 @@ clips:
     tags: {trial: 2, condition: C1, subjects: 1, distractors: '1(w)', altitude_m: 10, paper_tries: 1, paper_outcome: Success}
     overrides:
       seed: 1002
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 10.0}
       actors:
         - {id: 1, position: [2.0, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -36,7 +40,7 @@ clips:
     tags: {trial: 3, condition: C1, subjects: 0, distractors: '1(w)', altitude_m: 10, paper_tries: null, paper_outcome: Success}
     overrides:
       seed: 1003
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 10.0}
       actors:
         - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
@@ -45,7 +49,7 @@ clips:
     tags: {trial: 4, condition: C2, subjects: 0, distractors: '2(r)', altitude_m: 10, paper_tries: null, paper_outcome: Success}
     overrides:
       seed: 1004
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 10.0}
       actors:
         - {id: 2, action: run, path: [[-7.0, -4.5], [7.0, -4.5]]}
@@ -55,7 +59,7 @@ clips:
     tags: {trial: 5, condition: C2, subjects: 1, distractors: '1(w)', altitude_m: 12, paper_tries: 2, paper_outcome: Success}
     overrides:
       seed: 1005
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [-2.2, 0.2], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -65,7 +69,7 @@ clips:
     tags: {trial: 6, condition: C2, subjects: 1, distractors: '1(w)', altitude_m: 12, paper_tries: 4, paper_outcome: Failure}
     overrides:
       seed: 1006
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [0.0, 0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -75,7 +79,7 @@ clips:
     tags: {trial: 7, condition: C2, subjects: 1, distractors: '2(w)', altitude_m: 12, paper_tries: 3, paper_outcome: Failure}
     overrides:
       seed: 1007
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [1.8, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -86,7 +90,7 @@ clips:
     tags: {trial: 8, condition: C2, subjects: 0, distractors: '1(w)', altitude_m: 12, paper_tries: null, paper_outcome: Success}
     overrides:
       seed: 1008
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 12.0}
       actors:
         - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
@@ -95,7 +99,7 @@ clips:
     tags: {trial: 9, condition: C2, subjects: 1, distractors: 'none', altitude_m: 12, paper_tries: 1, paper_outcome: Success}
     overrides:
       seed: 1009
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [2.5, 0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -104,7 +108,7 @@ clips:
     tags: {trial: 10, condition: C3, subjects: 1, distractors: '1(w)', altitude_m: 12, paper_tries: 2, paper_outcome: Success}
     overrides:
       seed: 1010
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [-2.8, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -114,7 +118,7 @@ clips:
     tags: {trial: 11, condition: C3, subjects: 1, distractors: '1(w)', altitude_m: 12, paper_tries: 4, paper_outcome: Failure}
     overrides:
       seed: 1011
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [0.8, 0.4], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -124,7 +128,7 @@ clips:
     tags: {trial: 12, condition: C3, subjects: 1, distractors: '1(w)', altitude_m: 12, paper_tries: 1, paper_outcome: Success}
     overrides:
       seed: 1012
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [0.5, 0.0], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -134,7 +138,7 @@ clips:
     tags: {trial: 13, condition: C3, subjects: 0, distractors: '3(w)', altitude_m: 12, paper_tries: null, paper_outcome: Success}
     overrides:
       seed: 1013
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 12.0}
       actors:
         - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
@@ -145,7 +149,7 @@ clips:
     tags: {trial: 14, condition: C3, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 1, paper_outcome: Success}
     overrides:
       seed: 1014
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [2.0, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -155,7 +159,7 @@ clips:
     tags: {trial: 15, condition: C3, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 2, paper_outcome: Success}
     overrides:
       seed: 1015
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [-0.5, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -165,7 +169,7 @@ clips:
     tags: {trial: 16, condition: C3, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 1, paper_outcome: Success}
     overrides:
       seed: 1016
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [1.2, 0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -175,7 +179,7 @@ clips:
     tags: {trial: 17, condition: C3, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 2, paper_outcome: Success}
     overrides:
       seed: 1017
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [-2.2, 0.2], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -185,7 +189,7 @@ clips:
     tags: {trial: 18, condition: C4, subjects: 1, distractors: '2(w)', altitude_m: 15, paper_tries: 4, paper_outcome: Failure}
     overrides:
       seed: 1018
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [0.0, 0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -196,7 +200,7 @@ clips:
     tags: {trial: 19, condition: C4, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 1, paper_outcome: Success}
     overrides:
       seed: 1019
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [1.8, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -206,7 +210,7 @@ clips:
     tags: {trial: 20, condition: C4, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 2, paper_outcome: Success}
     overrides:
       seed: 1020
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [-1.0, -0.3], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -216,7 +220,7 @@ clips:
     tags: {trial: 21, condition: C4, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 1, paper_outcome: Success}
     overrides:
       seed: 1021
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [2.5, 0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
@@ -226,7 +230,7 @@ clips:
     tags: {trial: 22, condition: C4, subjects: 1, distractors: '1(w)', altitude_m: 15, paper_tries: 2, paper_outcome: Success}
     overrides:
       seed: 1022
-      duration: 36.0
+      duration: 24.0
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [-2.8, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}

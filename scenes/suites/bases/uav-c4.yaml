@@ -4,10 +4,14 @@
 # the top of the image (paper Sec. IV-B: "the vegetation be visible at all times"). Both
 # locations were open grass fields with trees and bushes at one side; the workspace's corners
 # are marked with survey discs, and the subject stays at least 4 m from every distractor.
+# Geometry: at -55 deg pitch the view (44.7 deg tall) reaches the ground from ~2.2 m to ~15.6 m
+# ahead of the drone at 10 m, so the walkers' lane 2.5 m north of the flight line is at the
+# bottom and the bushes 12 m north at the top, in view at every altitude of Table IV (at -60
+# deg no vegetation was in view at 10 m). The discs mark the workspace's corners only.
 # Suites set the altitude, the duration and the actors (subject and distractors).
 seed: 202
 duration: 36.0
-camera: {fps: 15, gimbal_pitch_deg: -60}
+camera: {fps: 15, gimbal_pitch_deg: -55}
 flight: {mode: legs, a: [-5.0, -7.0], b: [5.0, -7.0], altitude_m: 12.0, heading_deg: 90,
          speed_mps: 1.25, accel_mps2: 0.5, hover_s: 1.5}
 layout: {min_separation_m: 4.0}
