@@ -159,18 +159,25 @@ class PeriodicBlobDetector:
 
     def step(self, H_cur_prev: np.ndarray, motion: np.ndarray, mask: np.ndarray) -> list[dict]:
         """Advance one frame; `motion` is the per-pixel motion map, `mask` its moving pixels."""
+        return self.step_boxes(H_cur_prev, motion, blobs(mask, self.params))
+
+    def step_boxes(self, H_cur_prev: np.ndarray, motion: np.ndarray, detections: np.ndarray | None) -> list[dict]:
+        """Advance one frame with detected boxes (working pixels); None: no detector ran on this frame."""
         for track in self.tracks:
             track.warp(H_cur_prev)
-        detections = blobs(mask, self.params)
         matched = self._associate(detections)
         integral = cv2.integral(motion.astype(np.float32))
         out = []
         for track in self.tracks:
             track.centres.append(track.centre())
             track.signal.append(_mean_in_box(integral, track.box, motion.shape))
-            if track.misses == 0 and track.id in matched:
+            if self._reported(track, matched):
                 out.append(self._report(track))
         return out
+
+    def _reported(self, track: Track, matched: set) -> bool:
+        """Blob tracks are reported on the frames their blob was seen."""
+        return track.misses == 0 and track.id in matched
 
     def _associate(self, detections: np.ndarray) -> set:
         p = self.params
