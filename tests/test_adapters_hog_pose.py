@@ -13,7 +13,7 @@ from benchmark.truth import load_clip
 from detector_adapters.baselines import hog
 from detector_adapters.baselines.common import BaselineParams
 from detector_adapters.baselines.pose_gesture import (
-    CROP_PX, MEDIAPIPE_VENV, ArmSample, GestureJudge, PoseGesture, arm_sample, crop_square)
+    CROP_MARGIN, CROP_PX, MEDIAPIPE_VENV, ArmSample, GestureJudge, PoseGesture, arm_sample, crop_square)
 from detector_adapters.registry import Registry
 from handmade_clips import Figure, write_clip
 
@@ -130,7 +130,7 @@ def test_crop_square_centres_and_scales_the_box():
     assert crop.shape == (CROP_PX, CROP_PX, 3)
     ys, xs = np.nonzero(crop[:, :, 0] > 127)
     assert abs(xs.mean() - CROP_PX / 2) < 2 and abs(ys.mean() - CROP_PX / 2) < 2
-    assert (ys.max() - ys.min()) == pytest.approx(CROP_PX / 1.5, abs=4)  # CROP_MARGIN 1.5 x the longer side
+    assert (ys.max() - ys.min()) == pytest.approx(CROP_PX / CROP_MARGIN, abs=4)
 
 
 @pytest.mark.skipif(not (MEDIAPIPE_VENV / "bin" / "python").exists(),

@@ -26,10 +26,6 @@ class BaselineAdapter(FrameAdapter):
     def motion_source(self, fps: float) -> MotionSource:
         ...
 
-    def refine(self, index: int, frame, tracks: list[dict], clock: Stopwatch) -> list[dict]:
-        """A later stage's look at the reported tracks (boxes in frame pixels); default: none."""
-        return tracks
-
     def detect_clip(self, frames_dir: Path, fps: float) -> Iterator[dict]:
         cv2.setNumThreads(1)  # one thread, like the reference detector's targets
         source = self.motion_source(fps)
@@ -48,5 +44,4 @@ class BaselineAdapter(FrameAdapter):
             H, motion, mask = source.step(image, gray, clock)
             tracks = detector.step(H, motion, mask)
             clock.lap("tracking")
-            tracks = self.refine(index, frame, tracks, clock)
             yield {"frame": index, "tracks": tracks, "timings_ms": clock.result()}

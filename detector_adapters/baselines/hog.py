@@ -91,6 +91,10 @@ class HogPeriodic(FrameAdapter):
     description = "OpenCV HOG people detector (frame x3, every 0.4 s), ego-motion tracking, Fisher periodicity test"
     params = BaselineParams()
 
+    def refine(self, index: int, frame: np.ndarray, tracks: list[dict], clock: Stopwatch) -> list[dict]:
+        """A later stage's look at the reported tracks (boxes in frame pixels); default: none."""
+        return tracks
+
     def detect_clip(self, frames_dir: Path, fps: float) -> Iterator[dict]:
         cv2.setNumThreads(1)  # one thread, like the other baselines
         hog, ego = people_detector(), EgoMotion(self.params)
@@ -115,4 +119,5 @@ class HogPeriodic(FrameAdapter):
             clock.lap("hog")
             tracks = tracker.step_boxes(H, motion, boxes)
             clock.lap("tracking")
+            tracks = self.refine(index, frame, tracks, clock)
             yield {"frame": index, "tracks": tracks, "timings_ms": clock.result()}

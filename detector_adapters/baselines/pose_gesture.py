@@ -1,9 +1,11 @@
 """A pose-based gesture detector: both arms above the shoulders, moving periodically.
 
-Candidates are the MOG2 baseline's tracks (mog2.py: stabilised background subtraction,
-blob tracking, camera-compensated stationarity). Every `POSE_EVERY_S` each reported track's
-box is cropped from the frame (a square `CROP_MARGIN` x its longer side), upscaled to
-`CROP_PX` and given to MediaPipe's legacy pose model (`mp.solutions.pose`, model
+Candidates are the `hog_periodic` tracks (hog.py: OpenCV's HOG people detector on the
+upscaled frame every 0.4 s, boxes grown for raised arms, tracks coasting on ego-motion,
+camera-compensated stationarity); motion blobs proved a poor candidate source: a near
+person's motion falls apart into arm and head blobs whose tracks come and go, and the
+still body is not in their box. Every `POSE_EVERY_S` each reported track's box is cropped
+from the frame (a square `CROP_MARGIN` x its longer side), upscaled to `CROP_PX` and given to MediaPipe's legacy pose model (`mp.solutions.pose`, model
 complexity 1: the one landmark model the wheel ships; complexities 0 and 2 download
 theirs at run time). A track is periodic when, over the baselines' 4 s window, the pose was
 found in at least `MIN_POSE_FRACTION` of the samples, both wrists were above their
@@ -42,7 +44,7 @@ MEDIAPIPE_VENV = Path(os.environ.get("WAVEBENCH_MEDIAPIPE_VENV", REPO / ".cache"
 
 POSE_EVERY_S = 0.125  # pose sampling: 8 Hz, above twice the 3 Hz top of the band
 CROP_PX = 256  # the pose landmark model's input size
-CROP_MARGIN = 1.5  # crop side / the track box's longer side
+CROP_MARGIN = 1.1  # crop side / the track box's longer side (a HOG box already grown for the arms)
 MIN_POSE_FRACTION = 0.5
 ARMS_UP_FRACTION = 0.5
 ARM_UP_MARGIN = 0.2  # torso lengths (shoulder centre to hip centre) a wrist must be above its shoulder
@@ -53,7 +55,7 @@ SHOULDERS, WRISTS, HIPS = (11, 12), (15, 16), (23, 24)
 @dataclass(frozen=True)
 class ArmSample:
     arms_up: bool
-    spread: float  # left arm angle - right arm angle, radians (from straight up, + towards image right)
+    spread: float  # |left arm angle - right arm angle| in [0, pi], radians (angles from straight up, + towards image right)
     sway: float  # left arm angle + right arm angle
 
 
@@ -68,7 +70,8 @@ def arm_sample(landmarks: np.ndarray) -> ArmSample | None:
         return None
     lifts = [xy[s, 1] - xy[w, 1] for s, w in zip(SHOULDERS, WRISTS)]
     left, right = (math.atan2(xy[w, 0] - xy[s, 0], xy[s, 1] - xy[w, 1]) for s, w in zip(SHOULDERS, WRISTS))
-    return ArmSample(arms_up=min(lifts) > ARM_UP_MARGIN * torso, spread=left - right, sway=left + right)
+    opening = abs(math.remainder(left - right, 2 * math.pi))  # the model swaps left and right now and then
+    return ArmSample(arms_up=min(lifts) > ARM_UP_MARGIN * torso, spread=opening, sway=left + right)
 
 
 class GestureJudge:
@@ -139,10 +142,10 @@ class PoseModel:
 
 
 def pose_process_adapter():
-    """The adapter that runs inside MEDIAPIPE_VENV (MOG2 tracks + pose on their crops)."""
-    from .mog2 import Mog2Periodic
+    """The adapter that runs inside MEDIAPIPE_VENV (HOG tracks + pose on their crops)."""
+    from .hog import HogPeriodic
 
-    class PoseOnMog2Tracks(Mog2Periodic):
+    class PoseOnHogTracks(HogPeriodic):
         def detect_clip(self, frames_dir, fps):
             self.model, self.every = PoseModel(), max(1, round(POSE_EVERY_S * fps))
             self.judge = GestureJudge(fps, self.params, self.every)
@@ -164,7 +167,7 @@ def pose_process_adapter():
             return {**track, "periodic": periodic, "frequency_hz": rate, "frequency_kind": "gesture",
                     "gesture_rate_hz": rate, "score": round(1.0 - p_value, 4)}
 
-    return PoseOnMog2Tracks()
+    return PoseOnHogTracks()
 
 
 class PoseGesture(Adapter):
