@@ -174,7 +174,7 @@ class PoseGesture(Adapter):
     """The registered adapter: runs this module with MEDIAPIPE_VENV's Python (set up by scripts/setup.sh)."""
 
     name = "pose_gesture"
-    version = "1"
+    version = "2"  # 1: crops of MOG2 tracks
     description = "MediaPipe pose (bundled model) on upscaled crops of MOG2 tracks: arms above shoulders, periodic"
     env = {"PYTHONPATH": str(REPO)}
 
