@@ -22,7 +22,7 @@ from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 
-from detector_adapters.base import Adapter
+from detector_adapters.base import PROTOCOL_VERSION, Adapter
 
 from .clipcheck import checked_sums, clip_problem
 from .executors import sigterm_as_interrupt
@@ -71,7 +71,7 @@ def clip_result(suite: SuiteInfo, truth: ClipTruth, adapter: Adapter, record: Ru
         "conditions": truth.conditions, "actions": sorted(truth.actions),
         "num_frames": truth.num_frames, "fps": truth.fps,
         "generator_version": truth.generator_version, "blender_version": truth.blender_version,
-        "adapter": adapter.name, "adapter_version": str(adapter.version),
+        "adapter": adapter.name, "adapter_version": str(adapter.version), "protocol": PROTOCOL_VERSION,
         "upper_bound": bool(adapter.uses_ground_truth),
         "status": record.status, "reason": record.reason,
         "warnings": record.detections.warnings if record.detections else {},

@@ -22,7 +22,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
-from detector_adapters.base import Adapter
+from detector_adapters.base import PLATFORM_ENV, PLATFORM_FILE, PROTOCOL_VERSION, Adapter
 from detector_adapters.registry import valid_timeout
 
 from .detections import Detections, MalformedOutput, parse_lines
@@ -178,6 +178,19 @@ def _line_ends(raw: bytes):
     yield len(raw)
 
 
+def adapter_environment(adapter: Adapter, frames_dir: Path) -> dict:
+    """The adapter's environment: ours, its own extra variables, and the protocol's (version 2:
+    WAVEBENCH_PROTOCOL, and WAVEBENCH_PLATFORM naming the frames folder's platform.json when
+    there is one; a variable of that name inherited from the harness's caller is dropped)."""
+    env = {**os.environ, **(getattr(adapter, "env", None) or {})}
+    env.pop(PLATFORM_ENV, None)
+    env["WAVEBENCH_PROTOCOL"] = str(PROTOCOL_VERSION)
+    platform = frames_dir / PLATFORM_FILE
+    if platform.is_file():
+        env[PLATFORM_ENV] = str(platform.resolve())
+    return env
+
+
 def run_clip(adapter: Adapter, frames_dir: Path, fps: float, num_frames: int,
              timeout_s: float | None = None, live: LiveProcesses | None = None) -> RunRecord:
     """Run `adapter` on one clip's frames; never raises for the adapter's own failures."""
@@ -186,7 +199,7 @@ def run_clip(adapter: Adapter, frames_dir: Path, fps: float, num_frames: int,
     except ValueError as exc:
         return RunRecord(NOT_STARTED, str(exc), None, 0.0, 0, "")
     argv = [sys.executable, "-I", str(SUPERVISOR), *adapter.command(Path(frames_dir), fps)]
-    env = {**os.environ, **(getattr(adapter, "env", None) or {})}
+    env = adapter_environment(adapter, Path(frames_dir))
     with tempfile.TemporaryFile() as out, tempfile.TemporaryFile() as err, \
             tempfile.TemporaryDirectory(prefix="wavebench-work-") as work:
         started = time.perf_counter()

@@ -9,6 +9,12 @@ from typing import TYPE_CHECKING, Iterator
 if TYPE_CHECKING:
     import numpy as np
 
+# docs/adapter-protocol.md. 1: frames and fps only. 2: also the platform's own facts in
+# <frames>/platform.json (PLATFORM_FILE), its path in the environment as PLATFORM_ENV.
+PROTOCOL_VERSION = 2
+PLATFORM_FILE = "platform.json"
+PLATFORM_ENV = "WAVEBENCH_PLATFORM"
+
 
 class Adapter(ABC):
     """A detector the harness can run, one process per clip.
@@ -46,6 +52,15 @@ class FrameAdapter(Adapter):
     @abstractmethod
     def detect_clip(self, frames_dir: Path, fps: float) -> Iterator[dict]:
         """Yield `{"frame": i, "tracks": [...], ...}` for every frame, in frame order."""
+
+
+def platform_facts(frames_dir: Path) -> dict:
+    """The clip's platform facts (docs/adapter-protocol.md, protocol 2): always `fps`,
+    `width`, `height`; `camera` and `telemetry` only when the clip has them. {} without the file."""
+    import json
+
+    path = Path(frames_dir) / PLATFORM_FILE
+    return json.loads(path.read_text()) if path.is_file() else {}
 
 
 def frame_paths(frames_dir: Path) -> list[Path]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import subprocess
 from pathlib import Path
 
-from .base import Adapter
+from .base import PLATFORM_FILE, Adapter
 
 REPO = Path(__file__).resolve().parents[1]
 SOURCE_DIR = REPO / "detector_adapters" / "reference_cpp"
@@ -80,6 +80,7 @@ class _ReferenceCpp(Adapter):
     version = "2"
     preset = "paper"
     settings: tuple[str, ...] = ()  # extra "key=value" overrides
+    uses_platform = False  # pass the protocol-2 platform facts (<frames>/platform.json) when present
 
     def prepare(self) -> None:
         build()
@@ -92,6 +93,9 @@ class _ReferenceCpp(Adapter):
                 "--preset", self.preset_for(frames_dir)]
         for setting in self.settings:
             argv += ["--set", setting]
+        platform = Path(frames_dir) / PLATFORM_FILE
+        if self.uses_platform and platform.is_file():
+            argv += ["--platform", str(platform)]
         return argv
 
 
@@ -117,9 +121,39 @@ class ReferenceCppOriginal(_ReferenceCpp):
 class ReferenceCppWavebench(_ReferenceCpp):
     name = "reference_cpp_wavebench"
     preset = "wavebench"
+    version = "3"
+    uses_platform = True
     description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
-                   "only moving features clustered, fixed eps, blurred motion image, failure checks), "
-                   "tuned on the synthetic renders; neither the paper nor the library")
+                   "only moving features clustered, blurred motion image, failure checks; eps in metres "
+                   "and a parallax-tolerant stationarity test from the platform facts; boxing-like "
+                   "alternating motion rejected, with the reason), tuned on the synthetic renders; "
+                   "neither the paper nor the library")
+
+
+# Ablations of `wavebench`: each switches one of issue 10's changes off (docs/reference-detector.md).
+class ReferenceCppWavebenchBase(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_base"
+    uses_platform = False
+    settings = ("symmetry_test=false", "dbscan_eps_metres=0", "parallax_height_m=0")
+    description = "wavebench as it was before issue 10: no platform facts, no symmetry test"
+
+
+class ReferenceCppWavebenchNoSymmetry(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_no_symmetry"
+    settings = ("symmetry_test=false",)
+    description = "wavebench, ablation: no left/right symmetry test (boxing-like motion not rejected)"
+
+
+class ReferenceCppWavebenchNoEpsMetres(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_no_eps_metres"
+    settings = ("dbscan_eps_metres=0",)
+    description = "wavebench, ablation: DBSCAN eps fixed in image units, not from altitude, K and pitch"
+
+
+class ReferenceCppWavebenchNoParallax(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_no_parallax"
+    settings = ("parallax_height_m=0",)
+    description = "wavebench, ablation: the paper's 30 px stationarity threshold, no parallax allowance"
 
 
 class ReferenceCppNoEgomotion(_ReferenceCpp):

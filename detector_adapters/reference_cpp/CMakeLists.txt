@@ -29,7 +29,7 @@ add_library(refdet_core STATIC
   src/params.cpp src/geometry.cpp src/dbscan.cpp src/hungarian.cpp src/periodicity.cpp
   src/feature_tracker.cpp src/ego_motion.cpp src/motion_image.cpp src/salient_detector.cpp
   src/track_bank.cpp src/gesture_classifier.cpp src/pipeline.cpp src/output.cpp
-  src/frame_source.cpp ${EMBEDDED_CPP})
+  src/frame_source.cpp src/platform.cpp ${EMBEDDED_CPP})
 target_include_directories(refdet_core PUBLIC src ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(refdet_core PUBLIC ${OpenCV_LIBS})
 target_compile_options(refdet_core PUBLIC -Wall -Wextra)

@@ -15,7 +15,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-SCENARIOS = ("wave", "wave_translate", "static")
+SCENARIOS = ("wave", "wave_translate", "static", "alternate")
 
 
 @dataclass(frozen=True)
@@ -81,7 +81,9 @@ def figure_position(spec: ClipSpec, t: float, texture_shape: tuple[int, int]) ->
 
 
 def _draw_figure(img: np.ndarray, spec: ClipSpec, t: float) -> None:
-    """Stick figure: both arms swing together between shoulder height and overhead."""
+    """Stick figure: both arms swing together between shoulder height and overhead ("alternate":
+    the same swing with the arms half a cycle apart, one up while the other is down, as boxing
+    alternates its fists - periodic and stationary, not the signal)."""
     hgt = spec.figure_height
     fx, fy = figure_position(spec, t, img.shape[:2])
     sub = 8  # fixed-point subdivision for smooth anti-aliased motion
@@ -97,9 +99,10 @@ def _draw_figure(img: np.ndarray, spec: ClipSpec, t: float) -> None:
     cv2.line(img, pt(*hip), pt(*shoulder), body, thick + 1, cv2.LINE_AA, 3)
     cv2.circle(img, pt(fx, fy - 0.9 * hgt), int(0.08 * hgt * sub), (60, 200, 240), -1, cv2.LINE_AA, 3)
     # Arm angle from straight down: 75 deg (out) to 165 deg (overhead), in phase for both arms.
-    angle = np.deg2rad(120 + 45 * np.sin(2 * np.pi * spec.wave_hz * t))
     arm = 0.4 * hgt
     for side in (-1, 1):
+        phase = np.pi if spec.scenario == "alternate" and side > 0 else 0.0
+        angle = np.deg2rad(120 + 45 * np.sin(2 * np.pi * spec.wave_hz * t + phase))
         hand = (fx + side * arm * np.sin(angle), shoulder[1] + arm * np.cos(angle))
         cv2.line(img, pt(*shoulder), pt(*hand), (230, 240, 250), thick, cv2.LINE_AA, 3)
 

@@ -1,6 +1,7 @@
 #include "gesture_classifier.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 namespace refdet {
 namespace {
@@ -14,6 +15,30 @@ PeriodicityOptions options_from(const Params& p, bool reference_path) {
     return o;
 }
 
+// Pearson correlation of two equally long series; 0 when either is constant.
+double correlation(const std::deque<double>& a, const std::deque<double>& b) {
+    const size_t n = std::min(a.size(), b.size());
+    if (n < 2) return 0;
+    double ma = 0, mb = 0;
+    for (size_t i = 0; i < n; ++i) { ma += a[a.size() - n + i]; mb += b[b.size() - n + i]; }
+    ma /= n;
+    mb /= n;
+    double sab = 0, saa = 0, sbb = 0;
+    for (size_t i = 0; i < n; ++i) {
+        const double x = a[a.size() - n + i] - ma, y = b[b.size() - n + i] - mb;
+        sab += x * y;
+        saa += x * x;
+        sbb += y * y;
+    }
+    return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
+}
+
+std::string format(const char* pattern, double a, double b = 0, double c = 0) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, pattern, a, b, c);
+    return buf;
+}
+
 }  // namespace
 
 GestureClassifier::GestureClassifier(const Params& params, double fps, int window, bool reference_path)
@@ -23,11 +48,40 @@ bool GestureClassifier::in_band(double f) const {
     return f >= params_.band_min_hz && (params_.band_max_inclusive ? f <= params_.band_max_hz : f < params_.band_max_hz);
 }
 
-TrackReport GestureClassifier::classify(const Track& track, const Box& box, const HomographyRing& ring) {
+double GestureClassifier::displacement_limit(const Track& track, const HomographyRing& ring,
+                                             const FrameFacts& facts) const {
+    const double h = params_.parallax_height_m;
+    if (h <= 0 || !facts.altitude_m || *facts.altitude_m <= h + 0.5) return params_.max_displacement_px;
+    // A point h above the ground seen from altitude A shifts against the ground by h / (A - h)
+    // of the camera's travel; the travel at the track is how far the ground motion over the
+    // window moves its centre.
+    const cv::Point2d now = track.centres.back();
+    const cv::Point2d d = apply_homography(ring.chain(window_ - 1), now) - now;
+    return params_.max_displacement_px + std::sqrt(d.x * d.x + d.y * d.y) * h / (*facts.altitude_m - h);
+}
+
+std::string GestureClassifier::rejection(const TrackReport& r, bool band, double limit, const Params& p, int n,
+                                         int window) {
+    if (n < window) return format("window not full: %.0f of %.0f samples", n, window);
+    if (!band) return format("signal frequency %.2f Hz outside [%.2f, %.2f] Hz", *r.frequency_hz, p.band_min_hz, p.band_max_hz);
+    if (*r.p_value >= p.significance_alpha) return format("not significant: p %.2e >= %.2e", *r.p_value, p.significance_alpha);
+    if (r.symmetry && *r.symmetry < p.symmetry_min_correlation)
+        return format("not the signal: left/right motion correlation %.2f < %.2f (the arms do not move together)",
+                      *r.symmetry, p.symmetry_min_correlation);
+    if (!r.stationary) return format("not stationary: displacement %.1f px >= %.1f px", *r.displacement_px, limit);
+    return "";
+}
+
+TrackReport GestureClassifier::classify(const Track& track, const Box& box, const HomographyRing& ring,
+                                        const FrameFacts& facts) {
     TrackReport r;
     r.id = track.id;
     r.box = box;
-    if (static_cast<int>(track.signal.size()) < window_) return r;
+    const int samples = static_cast<int>(track.signal.size());
+    if (samples < window_) {
+        if (params_.report_rejections) r.rejected = rejection(r, false, 0, params_, samples, window_);
+        return r;
+    }
 
     const std::vector<double> signal(track.signal.begin(), track.signal.end());
     const PeriodicityResult p = analyser_.analyse(signal, fps_);
@@ -36,11 +90,17 @@ TrackReport GestureClassifier::classify(const Track& track, const Box& box, cons
     const bool band = in_band(p.frequency_hz);
     r.periodic = band && p.p_value < params_.significance_alpha;
     r.score = band ? 1.0 - p.p_value : 0.0;
+    if (params_.symmetry_test) {
+        r.symmetry = correlation(track.left, track.right);
+        if (*r.symmetry < params_.symmetry_min_correlation) r.periodic = false;  // periodic, not the signal
+    }
 
     const cv::Point2d moved = apply_homography(ring.chain(window_ - 1), track.centres.back());
     const cv::Point2d d = moved - track.centres.front();
     r.displacement_px = std::sqrt(d.x * d.x + d.y * d.y);
-    r.stationary = !params_.stationarity_test || *r.displacement_px < params_.max_displacement_px;
+    const double limit = displacement_limit(track, ring, facts);
+    r.stationary = !params_.stationarity_test || *r.displacement_px < limit;
+    if (params_.report_rejections) r.rejected = rejection(r, band, limit, params_, samples, window_);
     return r;
 }
 

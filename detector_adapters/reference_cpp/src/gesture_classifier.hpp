@@ -2,6 +2,7 @@
 // the camera-independent displacement over the same window (Eqs. 2-3).
 #pragma once
 #include <optional>
+#include <string>
 
 #include "geometry.hpp"
 #include "params.hpp"
@@ -19,6 +20,13 @@ struct TrackReport {
     std::optional<double> displacement_px;
     bool stationary = false;
     double score = 0;                     // 1 - p when in band, else 0
+    std::optional<double> symmetry;       // left/right correlation (symmetry_test)
+    std::optional<std::string> rejected;  // report_rejections: the first test it failed; "": the signal
+};
+
+// What the platform facts say about the frame being classified (empty: nothing).
+struct FrameFacts {
+    std::optional<double> altitude_m;
 };
 
 class GestureClassifier {
@@ -27,10 +35,14 @@ public:
     // `ring` holds T_i^{i-1} up to the current frame t. Decisions need a full window of N
     // samples (frames t-N+1..t); the displacement compares the current centre mapped into
     // frame t-N+1 by T_t^{t-N+1} (Eq. 2, N-1 factors) with the centre N-1 frames ago.
-    TrackReport classify(const Track& track, const Box& box, const HomographyRing& ring);
+    TrackReport classify(const Track& track, const Box& box, const HomographyRing& ring,
+                         const FrameFacts& facts = {});
 
 private:
     bool in_band(double f) const;
+    // The displacement threshold: max_displacement_px, grown by the parallax allowance.
+    double displacement_limit(const Track& track, const HomographyRing& ring, const FrameFacts& facts) const;
+    static std::string rejection(const TrackReport& r, bool band, double limit, const Params& p, int n, int window);
     const Params& params_;
     double fps_;
     int window_;

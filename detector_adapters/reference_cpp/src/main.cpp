@@ -21,6 +21,7 @@ const char* kUsage =
     "usage: wavebench-refdet (--frames DIR | --video FILE) [--fps F]\n"
     "                        [--preset NAME] [--config FILE] [--set KEY=VALUE] ...\n"
     "                        [--no-timings] [--reference-path] [--threads N] [--clock wall|cpu]\n"
+    "                        [--platform FILE]\n"
     "       wavebench-refdet --dump-config [--preset/--config/--set ...]\n"
     "       wavebench-refdet --list-presets\n"
     "Presets, config files and --set apply in command-line order over the defaults\n"
@@ -29,14 +30,16 @@ const char* kUsage =
     "byte-identical between runs). --reference-path uses straightforward implementations\n"
     "(brute-force DBSCAN, per-pixel box sums, no pyramid reuse, uncached DFT twiddles).\n"
     "--clock cpu times stages by this thread's CPU time instead of the wall clock (default).\n"
-    "--threads sets OpenCV's thread count (default 1).\n";
+    "--threads sets OpenCV's thread count (default 1).\n"
+    "--platform reads the platform facts (platform.json, adapter protocol 2: K, per-frame\n"
+    "altitude and gimbal pitch); only parameters that ask for them use them.\n";
 
 struct UsageError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
 struct Options {
-    std::string frames_dir, video;
+    std::string frames_dir, video, platform;
     double fps = 0;
     bool fps_given = false, timings = true, reference = false, dump_config = false, list_presets = false;
     int threads = 1;
@@ -77,6 +80,7 @@ Options parse_arguments(int argc, char** argv, refdet::Params& params) {
         };
         if (arg == "--frames") o.frames_dir = value();
         else if (arg == "--video") o.video = value();
+        else if (arg == "--platform") o.platform = value();
         else if (arg == "--fps") { o.fps = parse_fps(value()); o.fps_given = true; }
         else if (arg == "--preset") refdet::apply_preset(params, value());
         else if (arg == "--config") refdet::apply_config_file(params, value());
@@ -106,6 +110,7 @@ int run(const Options& o, const refdet::Params& params) {
     }
     cv::setNumThreads(o.threads);
     refdet::Pipeline pipeline(params, fps, {o.reference, o.clock});
+    if (!o.platform.empty()) pipeline.set_platform(refdet::read_platform_facts(o.platform));
     refdet::InputFrame frame;
     cv::Size size;
     while (source->next(frame)) {

@@ -47,6 +47,8 @@ std::string track_json(const TrackReport& t) {
     s += ", \"p_value\": " + optional_number(t.p_value, "%.4e");
     s += ", \"displacement_px\": " + optional_number(t.displacement_px, "%.2f");
     s += std::string(", \"stationary\": ") + (t.stationary ? "true" : "false");
+    if (t.symmetry) s += ", \"symmetry\": " + number(*t.symmetry, "%.3f");
+    if (t.rejected) s += ", \"rejected\": " + (t.rejected->empty() ? std::string("null") : quoted(*t.rejected));
     return s + "}";
 }
 

@@ -149,6 +149,10 @@ void Params::validate(const string& where) const {
     require(significance_alpha > 0 && significance_alpha < 1, where, "significance_alpha",
             "must be in (0, 1)");
     require(band_min_hz < band_max_hz, where, "band_min_hz", "must be < band_max_hz");
+    require(dbscan_eps_metres >= 0, where, "dbscan_eps_metres", "must be >= 0 (0 = off)");
+    require(parallax_height_m >= 0, where, "parallax_height_m", "must be >= 0 (0 = off)");
+    require(symmetry_min_correlation >= -1 && symmetry_min_correlation <= 1, where, "symmetry_min_correlation",
+            "must be in [-1, 1]");
 }
 
 string Params::dump() const {

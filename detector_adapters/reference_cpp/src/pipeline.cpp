@@ -99,7 +99,13 @@ FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
     motion_image_.update(grey, prev_grey, motion->t_to_prev);
     out.times.motion_image = clock.lap();
 
-    const std::vector<Observation> observations = salient_.detect(matches, *motion, motion_image_, grey.size());
+    std::optional<double> eps_px;
+    if (params_.dbscan_eps_metres > 0) {
+        if (const auto depth = platform_.ground_depth_at_centre(index))
+            eps_px = (*platform_.K)(0, 0) * params_.dbscan_eps_metres / *depth;
+    }
+    const std::vector<Observation> observations =
+        salient_.detect(matches, *motion, motion_image_, grey.size(), eps_px);
     out.times.salient = clock.lap();
 
     // The tracks move by the time since they were last updated (skipped frames included).
@@ -109,8 +115,11 @@ FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
     tracked_index_ = index;
     out.times.tracking = clock.lap();
 
+    FrameFacts facts;
+    double altitude = 0, pitch = 0;
+    if (platform_.telemetry_at(index, altitude, pitch)) facts.altitude_m = altitude;
     for (const auto& track : tracks_.tracks())
-        out.tracks.push_back(classifier_.classify(track, tracks_.box_of(track), ring_));
+        out.tracks.push_back(classifier_.classify(track, tracks_.box_of(track), ring_, facts));
     std::sort(out.tracks.begin(), out.tracks.end(),
               [](const TrackReport& a, const TrackReport& b) { return a.id < b.id; });
     out.times.periodicity = clock.lap();

@@ -14,6 +14,7 @@
 #include "gesture_classifier.hpp"
 #include "motion_image.hpp"
 #include "params.hpp"
+#include "platform.hpp"
 #include "salient_detector.hpp"
 #include "track_bank.hpp"
 
@@ -46,6 +47,8 @@ public:
     // `bgr`: an 8-bit 1-, 3- or 4-channel frame; `index`: its position in the input.
     FrameResult process(const cv::Mat& bgr, int index);
     int window() const { return window_; }
+    // What the drone knows about itself (protocol 2); used only by parameters that ask for it.
+    void set_platform(PlatformFacts facts) { platform_ = std::move(facts); }
 
 private:
     void reset_history();
@@ -61,6 +64,7 @@ private:
     TrackBank tracks_;
     GestureClassifier classifier_;
     HomographyRing ring_;
+    PlatformFacts platform_;
     cv::Mat prev_grey_;
     std::optional<int> prev_index_;     // the previous input frame
     std::optional<int> tracked_index_;  // the last frame that ran the tracking stage

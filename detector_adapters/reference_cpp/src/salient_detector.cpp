@@ -59,9 +59,18 @@ std::vector<cv::Point2f> SalientDetector::candidates(const FeatureMatches& match
     return points;
 }
 
-std::vector<int> SalientDetector::cluster(const std::vector<cv::Point2f>& points, cv::Size frame) const {
-    const std::vector<cv::Point2d> normalised_points = normalised(points, frame);
+std::vector<int> SalientDetector::cluster(const std::vector<cv::Point2f>& points, cv::Size frame,
+                                          std::optional<double> eps_px) const {
     DbscanOptions options;
+    options.min_points = params_.dbscan_min_points;
+    options.use_grid = !brute_force_;
+    if (eps_px) {
+        const std::vector<cv::Point2d> pixels(points.begin(), points.end());
+        options.metric = Metric::L2;
+        options.eps = *eps_px;
+        return dbscan(pixels, options);
+    }
+    const std::vector<cv::Point2d> normalised_points = normalised(points, frame);
     options.metric = params_.dbscan_metric == "l1" ? Metric::L1 : Metric::L2;
     options.eps = params_.dbscan_eps_rescale ? rescaled_eps(normalised_points, params_.dbscan_eps, options.metric)
                                              : params_.dbscan_eps;
@@ -101,9 +110,10 @@ std::optional<Observation> SalientDetector::observe(const Box& members, const Eg
 }
 
 std::vector<Observation> SalientDetector::detect(const FeatureMatches& matches, const EgoMotion& motion,
-                                                 const MotionImage& d, cv::Size frame) const {
+                                                 const MotionImage& d, cv::Size frame,
+                                                 std::optional<double> eps_px) const {
     const std::vector<cv::Point2f> points = candidates(matches, motion, d);
-    const std::vector<int> label = cluster(points, frame);
+    const std::vector<int> label = cluster(points, frame, eps_px);
     const int clusters = label.empty() ? 0 : *std::max_element(label.begin(), label.end()) + 1;
 
     std::vector<Box> boxes(clusters, Box{1e300, 1e300, -1e300, -1e300});

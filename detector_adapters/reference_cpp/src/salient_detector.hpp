@@ -24,8 +24,11 @@ class SalientDetector {
 public:
     // brute_force = true: the reference path, DBSCAN without the grid index.
     SalientDetector(const Params& params, bool brute_force);
+    // eps_px: DBSCAN on pixel coordinates, L2, this eps, no rescaling (dbscan_eps_metres with
+    // platform facts); nullopt: the configured normalisation, metric and eps.
     std::vector<Observation> detect(const FeatureMatches& matches, const EgoMotion& motion,
-                                    const MotionImage& d, cv::Size frame) const;
+                                    const MotionImage& d, cv::Size frame,
+                                    std::optional<double> eps_px = std::nullopt) const;
 
     // The observation for a cluster whose kept members span `members` (frame t pixels):
     // the size and D_avg tests on that box, then the inflation; empty when rejected.
@@ -38,7 +41,7 @@ private:
     // The points DBSCAN sees: all tracked features, or only outliers / moving ones.
     std::vector<cv::Point2f> candidates(const FeatureMatches& matches, const EgoMotion& motion,
                                         const MotionImage& d) const;
-    std::vector<int> cluster(const std::vector<cv::Point2f>& points, cv::Size frame) const;
+    std::vector<int> cluster(const std::vector<cv::Point2f>& points, cv::Size frame, std::optional<double> eps_px) const;
     std::vector<cv::Point2d> normalised(const std::vector<cv::Point2f>& pts, cv::Size frame) const;
     bool moving(const cv::Point2f& p_t, const EgoMotion& motion, const MotionImage& d) const;
     bool keep(const Box& box, double mean_motion) const;

@@ -197,10 +197,18 @@ void TrackBank::update(const std::vector<Observation>& observations, const cv::M
     for (auto& track : tracks_) {
         const Box box = box_of(track);
         track.last_box = box;
-        track.signal.push_back(d.mean_in(params_.integer_geometry ? box : apply_homography(t_to_prev, box)));
+        const Box read = params_.integer_geometry ? box : apply_homography(t_to_prev, box);
+        track.signal.push_back(d.mean_in(read));
         track.centres.push_back(box.centre());
         while (static_cast<int>(track.signal.size()) > window_) track.signal.pop_front();
         while (static_cast<int>(track.centres.size()) > window_) track.centres.pop_front();
+        if (params_.symmetry_test) {
+            const double mid = (read.x0 + read.x1) / 2;
+            track.left.push_back(d.mean_in(Box{read.x0, read.y0, mid, read.y1}));
+            track.right.push_back(d.mean_in(Box{mid, read.y0, read.x1, read.y1}));
+            while (static_cast<int>(track.left.size()) > window_) track.left.pop_front();
+            while (static_cast<int>(track.right.size()) > window_) track.right.pop_front();
+        }
     }
 }
 

@@ -23,6 +23,7 @@ struct Track {
     Box last_box;                    // box_of() after the last update, in that frame's pixels (never re-warped)
     std::deque<double> signal;       // D_avg of the track's box, oldest first
     std::deque<cv::Point2d> centres; // box centre in its own frame's pixels, oldest first
+    std::deque<double> left, right;  // D_avg of the box's left / right half (symmetry_test only)
 };
 
 class TrackBank {
