@@ -175,7 +175,7 @@ class PoseGesture(Adapter):
 
     name = "pose_gesture"
     version = "2"  # 1: crops of MOG2 tracks
-    description = "MediaPipe pose (bundled model) on upscaled crops of MOG2 tracks: arms above shoulders, periodic"
+    description = "MediaPipe pose (bundled model) on upscaled crops of hog_periodic tracks: both arms above the shoulders, periodic"
     env = {"PYTHONPATH": str(REPO)}
 
     def python(self) -> Path:
