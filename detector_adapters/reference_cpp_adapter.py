@@ -125,8 +125,8 @@ class ReferenceCppWavebench(_ReferenceCpp):
     uses_platform = True
     description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
                    "only moving features clustered, blurred motion image, failure checks; eps in metres "
-                   "and a parallax-tolerant stationarity test from the platform facts; boxing-like "
-                   "alternating motion rejected, with the reason), tuned on the synthetic renders; "
+                   "and a parallax-tolerant stationarity test from the platform facts; each track's "
+                   "rejection reason), tuned on the synthetic renders; "
                    "neither the paper nor the library")
 
 
@@ -134,14 +134,15 @@ class ReferenceCppWavebench(_ReferenceCpp):
 class ReferenceCppWavebenchBase(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_base"
     uses_platform = False
-    settings = ("symmetry_test=false", "dbscan_eps_metres=0", "parallax_height_m=0")
+    settings = ("dbscan_eps_metres=0", "parallax_height_m=0")
     description = "wavebench as it was before issue 10: no platform facts, no symmetry test"
 
 
-class ReferenceCppWavebenchNoSymmetry(ReferenceCppWavebench):
-    name = "reference_cpp_wavebench_no_symmetry"
-    settings = ("symmetry_test=false",)
-    description = "wavebench, ablation: no left/right symmetry test (boxing-like motion not rejected)"
+class ReferenceCppWavebenchSymmetry(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_symmetry"
+    settings = ("symmetry_test=true",)
+    description = ("wavebench plus the left/right symmetry test: alternating (boxing-like) motion "
+                   "rejected, at a cost in waves found")
 
 
 class ReferenceCppWavebenchNoEpsMetres(ReferenceCppWavebench):
