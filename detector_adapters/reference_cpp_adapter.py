@@ -107,6 +107,7 @@ class ReferenceCppPaper(_ReferenceCpp):
 
 class ReferenceCppOriginal(_ReferenceCpp):
     name = "reference_cpp_original"
+    version = "3"  # 3: the four library facts of corner_order, lk_keep_outside, integer_geometry, new_tracks
     description = ("the authors' library's behaviour (16-bit motion sum, dt fixed, not wall-clock) "
                    "with the config it ships for the footage's frame size: kth.ini, pelican.ini or ucf_arg.ini")
 
