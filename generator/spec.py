@@ -103,6 +103,10 @@ SCHEMA: dict = {
             "direction_deg": Field(NUMBER, 0.0, min=-360, max=360, help="direction the wind blows towards"),
             "gust_strength": Field(NUMBER, 0.3, min=0, max=1, help="relative modulation of the sway amplitude"),
             "gust_period_s": Field(NUMBER, 8.0, min=0.5, max=600),
+            "sway_damping": Field(NUMBER, 0.2, min=0, max=0.5,
+                                  help="damping ratio of the sway: 0 a pure sinusoid at sway_hz; trees and bushes "
+                                       "in leaf are ~0.1-0.3, which makes the wind-driven sway a narrow-band random "
+                                       "motion around sway_hz"),
         },
     },
     "layout": {

@@ -6,6 +6,7 @@ itself. World frame: metres, z up, the field centred on the origin; "north" is +
 """
 from __future__ import annotations
 
+import functools
 import math
 
 import numpy as np
@@ -157,13 +158,47 @@ def resolve_world(doc: SpecDocument, world: dict, seed: int) -> dict:
 def sway_angle_deg(item: dict, wind: dict, time_s: float) -> float:
     """Sway of a tree or bush about its base, in degrees, towards the wind direction.
 
-    A periodic sway at the item's own rate whose amplitude gusts slowly:
-    a(t) = A (1 + g sin(2 pi t / T_gust + phi_g)) sin(2 pi f t + phi), plus a lean of A/2 g.
+    a(t) = A (1 + g sin(2 pi t / T_gust + phi_g)) s(t), plus a lean of A/2 g, where s(t) is
+    the item's own oscillation with unit amplitude (rms 1/sqrt 2): sin(2 pi f t + phi) when
+    `wind.sway_damping` is 0, else the response of a damped oscillator (natural rate f,
+    damping ratio zeta) to turbulent wind, a narrow-band random motion (sway_components).
     """
     gust = 1.0 + wind["gust_strength"] * math.sin(2 * math.pi * time_s / wind["gust_period_s"] + item["gust_phase"])
     amplitude = item["sway_amplitude_deg"]
-    return amplitude * (gust * math.sin(2 * math.pi * item["sway_hz"] * time_s + item["sway_phase"])
-                        + 0.5 * wind["gust_strength"] * gust)
+    if wind["sway_damping"] > 0:
+        own = sum(w * math.sin(2 * math.pi * hz * time_s + phase)
+                  for hz, w, phase in sway_components(item, wind["sway_damping"]))
+    else:
+        own = math.sin(2 * math.pi * item["sway_hz"] * time_s + item["sway_phase"])
+    return amplitude * (gust * own + 0.5 * wind["gust_strength"] * gust)
+
+
+SWAY_COMPONENTS = 32
+SWAY_BAND_HALF_WIDTHS = 4.0     # the components span f (1 +- 4 zeta); for damping up to 0.2 its edges are under 1/4 of the peak
+
+
+def sway_components(item: dict, damping: float) -> tuple[tuple[float, float, float], ...]:
+    """(hz, weight, phase) of the sinusoids whose sum is the item's sway s(t), rms 1/sqrt 2.
+
+    White wind forcing through a damped oscillator: power |H(f)|^2 = 1 / ((1 - r^2)^2 + (2 zeta r)^2),
+    r = f / sway_hz. One frequency drawn in each of SWAY_COMPONENTS equal cells of the band (so
+    s(t) never repeats), weights sqrt(|H|^2 x cell width), random phases; all from the item's
+    own stream (its shape_seed), so items and every other draw of the scene are unchanged."""
+    return _sway_components(item["shape_seed"], item["sway_hz"], damping)
+
+
+@functools.lru_cache(maxsize=256)
+def _sway_components(shape_seed: int, f0: float, damping: float) -> tuple[tuple[float, float, float], ...]:
+    rng = rng_for(shape_seed, "sway")
+    low = max(f0 * (1 - SWAY_BAND_HALF_WIDTHS * damping), 0.02)
+    high = f0 * (1 + SWAY_BAND_HALF_WIDTHS * damping)
+    cell = (high - low) / SWAY_COMPONENTS
+    hz = low + cell * (np.arange(SWAY_COMPONENTS) + rng.uniform(0, 1, SWAY_COMPONENTS))
+    r = hz / f0
+    power = cell / ((1 - r**2) ** 2 + (2 * damping * r) ** 2)
+    weights = np.sqrt(power / power.sum())         # sum w^2 = 1: rms of the sum is 1/sqrt 2
+    phases = rng.uniform(0, 2 * math.pi, SWAY_COMPONENTS)
+    return tuple((float(f), float(w), float(p)) for f, w, p in zip(hz, weights, phases))
 
 
 def world_ground_truth(spec: dict) -> dict:

@@ -97,6 +97,16 @@ def test_walker_keeps_speed_and_stays_in_the_world():
     assert np.median(steps) == pytest.approx(4.0, rel=1e-6)
 
 
+def test_a_gaits_amplitude_scales_its_swing():
+    """Walk and run amplitudes are relative to the stride's own swing (default 1.0)."""
+    def hip_swing(amplitude):
+        actor = resolve("actors:\n  - path: [[-5, 0], [5, 0]]\n    timeline:\n"
+                        f"      - {{action: walk, speed_mps: 1.4, amplitude_deg: {amplitude}}}\n")[0]
+        return max(abs(actor_state(actor, t).params.hip_flex["l"]) for t in np.arange(0.5, 3.0, 1 / 30))
+    assert hip_swing(1.5) == pytest.approx(3 * hip_swing(0.5), rel=1e-6)
+    assert hip_swing(1.0) == pytest.approx(2 * hip_swing(0.5), rel=1e-6)
+
+
 def test_silhouette_counts_pixel_centres_like_a_brute_force_test():
     from generator.humans.truth import silhouette_pixels
     rng = np.random.default_rng(1)

@@ -64,12 +64,13 @@ def leg_length(actor: dict) -> float:
 def segment_pose(actor: dict, seg: dict, t: float) -> PoseParams:
     action = ACTIONS[seg["action"]]
     phase, amp_mult = cycle_phase(seg, t)
-    amp = action.amplitude_deg * D if seg.get("amplitude_deg") is None else seg["amplitude_deg"] * D
+    amplitude = action.amplitude_deg if seg.get("amplitude_deg") is None else seg["amplitude_deg"]
+    amp = amplitude * D
     stride_swing = 0.0
     if action.moves:
         stride_len = seg["speed_mps"] / seg["rate_hz"]
         stride_swing = leg_swing_for_stride(stride_len, leg_length(actor))
-        amp = seg.get("amplitude", 1.0)
+        amp = amplitude / action.amplitude_deg          # a gait's amplitude scales the stride's own swing
     return action.pose(phase, amp * amp_mult, seg.get("handedness", "right")[0], stride_swing)
 
 
