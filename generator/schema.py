@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from generator.spec_errors import KeyPath, SpecDocument
+from generator.spec_errors import KeyPath, SpecDocument, is_finite
 
 NUMBER, INTEGER, BOOLEAN, TEXT, VECTOR = "number", "integer", "boolean", "text", "vector"
 
@@ -54,7 +54,8 @@ def _describe(field: Field) -> str:
 
 
 def _is_number(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
+    """A finite int or float (YAML files cannot hold NaN or infinities; overrides given in code can)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and is_finite(value)
 
 
 def _in_range(field: Field, value: float) -> bool:

@@ -4,9 +4,15 @@ Plain Python (no Blender). Every validator reports problems as
 ``SpecError(file, line, key, message)`` so the user sees e.g.::
 
     scenes/demo.yaml:14: key 'camera.fps': must be a number between 1 and 240, got 'fast'
+
+Every file is read the same way, whatever it holds (scene, suite, adapter registration,
+real-footage labels): UTF-8 only; no NaN or infinity anywhere; no alias that names a
+collection containing itself; and aliases may repeat at most ``MAX_ALIAS_VALUES`` values in
+all, so a small file can never expand into millions of values (a YAML "billion laughs").
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -14,6 +20,7 @@ from typing import Any
 import yaml
 
 KeyPath = tuple  # e.g. ("actors", 0, "action") ; ints index lists
+MAX_ALIAS_VALUES = 20_000  # the largest suite in scenes/ holds ~1,500 values in all
 
 
 class SpecError(ValueError):
@@ -82,7 +89,76 @@ def _convert(node: yaml.Node, path: KeyPath, lines: dict, file: str) -> Any:
         return out
     if isinstance(node, yaml.SequenceNode):
         return [_convert(item, path + (i,), lines, file) for i, item in enumerate(node.value)]
-    return yaml.safe_load(yaml.serialize(node)) if node.value != "" or node.style else None
+    return _scalar(node, path, file)
+
+
+def _scalar(node: yaml.ScalarNode, path: KeyPath, file: str) -> Any:
+    if node.value == "" and not node.style:
+        return None
+    line = node.start_mark.line + 1
+    try:
+        value = yaml.safe_load(yaml.serialize(node))
+    except (yaml.YAMLError, ValueError) as exc:
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise SpecError(file, line, dotted(path), f"cannot read the value {_short(node.value)}: {problem}") from None
+    if not is_finite(value):
+        raise SpecError(file, line, dotted(path), f"must be a finite number, got {_short(node.value)} "
+                        "(NaN and infinities are refused in every file)")
+    return value
+
+
+def _short(text: str, limit: int = 40) -> str:
+    return repr(text if len(text) <= limit else text[:limit] + "...")
+
+
+def is_finite(value: Any) -> bool:
+    """False for NaN, the infinities and integers too large for a float; True for anything else."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return True
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
+
+
+class _AliasCheck:
+    """One walk over the composed node graph, each distinct node once: refuses a collection
+    that contains itself (`&x [1, *x]`) and aliases that repeat more than MAX_ALIAS_VALUES
+    values in all. Mapping keys are not walked (`_convert` takes plain names only)."""
+
+    def __init__(self, file: str):
+        self.file = file
+        self.sizes: dict[int, int] = {}  # id(node) -> values in its expanded subtree
+        self.open: set[int] = set()      # ids of the collections being walked
+        self.repeated = 0
+
+    def size(self, node: yaml.Node, path: KeyPath, line: int) -> int:
+        key = id(node)
+        if key in self.open:
+            raise SpecError(self.file, line, dotted(path), "an alias names a collection that contains it "
+                            "(a recursive anchor)")
+        if key in self.sizes:
+            self.repeated += self.sizes[key]
+            if self.repeated > MAX_ALIAS_VALUES:
+                raise SpecError(self.file, line, dotted(path), f"aliases repeat more than {MAX_ALIAS_VALUES} "
+                                "values in all (the limit for one file, against alias bombs)")
+            return self.sizes[key]
+        self.open.add(key)
+        total = 1 + sum(self.size(child, child_path, child_line)
+                        for child, child_path, child_line in _children(node, path))
+        self.open.discard(key)
+        self.sizes[key] = total
+        return total
+
+
+def _children(node: yaml.Node, path: KeyPath):
+    """(child node, its key path, its line) of a mapping's values or a sequence's items."""
+    if isinstance(node, yaml.MappingNode):
+        for key_node, value_node in node.value:
+            yield value_node, path + (key_node.value,), key_node.start_mark.line + 1
+    elif isinstance(node, yaml.SequenceNode):
+        for i, item in enumerate(node.value):
+            yield item, path + (i,), item.start_mark.line + 1
 
 
 def parse_yaml_text(text: str, file: str) -> SpecDocument:
@@ -92,8 +168,15 @@ def parse_yaml_text(text: str, file: str) -> SpecDocument:
         mark = exc.problem_mark or exc.context_mark
         line = mark.line + 1 if mark else None
         raise SpecError(file, line, "<root>", f"not valid YAML: {exc.problem}") from None
+    except yaml.reader.ReaderError as exc:
+        line = text.count("\n", 0, exc.position) + 1
+        raise SpecError(file, line, "<root>", f"not YAML text: character U+{exc.character:04X} is not allowed "
+                        "(a binary file?)") from None
+    except RecursionError:
+        raise SpecError(file, None, "<root>", "nested too deeply to read") from None
     if root is None:
         raise SpecError(file, 1, "<root>", "the file is empty")
+    _AliasCheck(file).size(root, (), root.start_mark.line + 1)
     lines: dict[KeyPath, int] = {}
     data = _convert(root, (), lines, file)
     return SpecDocument(data=data, file=file, lines=lines)
@@ -102,9 +185,19 @@ def parse_yaml_text(text: str, file: str) -> SpecDocument:
 def load_yaml(path: str | Path) -> SpecDocument:
     path = Path(path)
     try:
-        text = path.read_text()
+        data = path.read_bytes()
     except FileNotFoundError:
         raise SpecError(str(path), None, "<root>", "file not found") from None
     except OSError as exc:
         raise SpecError(str(path), None, "<root>", f"cannot read: {exc.strerror}") from None
-    return parse_yaml_text(text, str(path))
+    return parse_yaml_text(utf8_text(data, str(path)), str(path))
+
+
+def utf8_text(data: bytes, file: str) -> str:
+    """`data` decoded as UTF-8; anything else is refused at the line of its first bad byte."""
+    try:
+        return data.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = data.count(b"\n", 0, exc.start) + 1
+        raise SpecError(file, line, "<root>", f"not UTF-8 text (byte {exc.start} is 0x{data[exc.start]:02x}); "
+                        "save the file as UTF-8") from None

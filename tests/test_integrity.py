@@ -238,7 +238,7 @@ def test_a_timeout_that_is_not_a_positive_finite_number_is_refused(tmp_path, val
     with pytest.raises(SpecError) as info:
         load_registration(path)
     assert (info.value.line, info.value.key) == (3, "timeout_s")
-    assert "positive finite number" in str(info.value)
+    assert "finite number" in str(info.value)  # .nan and .inf: refused by the YAML loader itself
 
 
 def test_a_run_timeout_of_nan_is_refused(tmp_path, clip_folder, capsys):

@@ -1,0 +1,138 @@
+"""Hostile input and paths (issue 12, generator side): files that are not UTF-8, recursive
+anchors and alias bombs, NaN and infinities, path-like clip ids, relative and symlinked
+--out folders and two renders into one folder. Each ends in exit 2 with one line naming the
+file (and line and key, for YAML), never a traceback, and leaves nothing half-written.
+
+No test here starts Blender: the checks come before any rendering, and where a render must
+finish, a stand-in worker plays the Blender worker's part (it reads the partial folder from
+the repository as its working directory, as the real worker does, and writes the per-frame
+ground truth that finishing a clip needs)."""
+from __future__ import annotations
+
+import fcntl
+import json
+import math
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import test_suites_standin as standin
+
+from benchmark.cache import render_suite
+from benchmark.cli import main as wavebench
+from benchmark.suites import Versions, load_suite
+from detector_adapters.registry import load_registration
+from generator import api
+from generator.api import resolve_scene
+from generator.spec_errors import MAX_ALIAS_VALUES, SpecError
+
+TINY = "duration: 0.034\ncamera: {resolution: [32, 24]}\nrender: {preview: false}\n"
+ALIAS_BOMB = 'a: &a ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]\n' + "".join(
+    f"{name}: &{name} [{', '.join([f'*{previous}'] * 9)}]\n" for previous, name in zip("abcdefgh", "bcdefghi"))
+HOSTILE = {  # name: (file bytes, the line and the words the error must name)
+    "latin-1": ("seed: 1\ndescription: caf\xe9\n".encode("latin-1"), 2, "not UTF-8 text (byte 24 is 0xe9)"),
+    "binary": (b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR\xff\xfe", 1, "not UTF-8 text"),
+    "nul byte": (b"seed: 1\nclip_id: a\x00b\n", 2, "character U+0000 is not allowed"),
+    "recursive anchor": (b"seed: 1\nworld: &x [1, *x]\n", 2, "a recursive anchor"),
+    "alias bomb": (ALIAS_BOMB.encode(), 4, f"aliases repeat more than {MAX_ALIAS_VALUES} values"),
+}
+
+
+def write(path: Path, text: str | bytes) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(text.encode() if isinstance(text, str) else text)
+    return path
+
+
+def one_error_line(capsys) -> str:
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    return err.strip()
+
+
+def fake_worker(partial: Path, progress=None) -> None:
+    """The Blender worker's part, without Blender: read the spec from the partial folder with
+    the repository as the working directory, then write one frame's ground truth."""
+    read_spec = "import pathlib, sys; pathlib.Path(sys.argv[1], 'scene.resolved.yaml').read_text()"
+    subprocess.run([sys.executable, "-c", read_spec, str(partial)], cwd=api.REPO, check=True)
+    camera = {"K": [[30.0, 0, 16], [0, 30.0, 12], [0, 0, 1]], "t_wc": [0.0, 0.0, 10.0],
+              "R_wc": [[1.0, 0, 0], [0, -1.0, 0], [0, 0, -1.0]]}
+    write(partial / "gt" / "000000.json", json.dumps({"frame": 0, "camera": camera, "persons": []}))
+    write(partial / "gt" / "engine.json", json.dumps({"blender_version": "stand-in"}))
+
+
+def refuse_to_render(partial: Path, progress=None) -> None:
+    raise AssertionError(f"rendering started in {partial}")
+
+
+# --- 1. YAML that is not text, or expands without end ------------------------------------
+
+@pytest.mark.parametrize("kind", HOSTILE)
+@pytest.mark.parametrize("reader", [resolve_scene, load_suite, load_registration])
+def test_every_yaml_reader_refuses_hostile_files_with_file_and_line(tmp_path, kind, reader):
+    content, line, words = HOSTILE[kind]
+    path = write(tmp_path / "hostile.yaml", content)
+    start = time.monotonic()
+    with pytest.raises(SpecError) as info:
+        reader(path)
+    assert time.monotonic() - start < 5
+    assert str(info.value).startswith(f"{path}:{line}: key ") and words in str(info.value)
+
+
+@pytest.mark.parametrize("kind", HOSTILE)
+def test_render_and_render_suite_refuse_hostile_files_with_one_line(tmp_path, capsys, monkeypatch, kind):
+    monkeypatch.setattr(api, "run_worker", refuse_to_render)
+    content, line, words = HOSTILE[kind]
+    path = write(tmp_path / "hostile.yaml", content)
+    assert wavebench(["render", str(path), "--out", str(tmp_path / "clip")]) == 2
+    assert f"{path}:{line}: key " in one_error_line(capsys)
+    assert wavebench(["render-suite", str(path), "--list"]) == 2
+    assert words in one_error_line(capsys)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["hostile.yaml"]
+
+
+def test_anchors_and_aliases_of_ordinary_size_still_work(tmp_path):
+    scene = write(tmp_path / "anchors.yaml", TINY + "world:\n  trees: {height_m: &h [5, 9]}\n"
+                                                    "  bushes: {height_m: *h}\n")
+    assert resolve_scene(scene)["world"]["bushes"]["height_m"] == [5.0, 9.0]
+
+
+# --- 2. NaN and infinities ---------------------------------------------------------------
+
+@pytest.mark.parametrize("text, line, key", [
+    ("flight:\n  a: [.nan, 0]\n", 2, "flight.a[0]"),
+    ("flight: {b: [5, -.inf]}\n", 1, "flight.b[1]"),
+    ("actors:\n  - {id: 1, action: stand,\n     position: [.inf, 0]}\n", 3, "actors[0].position[0]"),
+    ("world: {markers: {items: [{position: [1, .NaN]}]}}\n", 1, "world.markers.items[0].position[1]"),
+])
+def test_nan_and_infinity_anywhere_in_a_scene_are_refused_before_rendering(tmp_path, capsys, monkeypatch,
+                                                                         text, line, key):
+    monkeypatch.setattr(api, "run_worker", refuse_to_render)
+    scene = write(tmp_path / "scene.yaml", TINY + text)
+    assert wavebench(["render", str(scene), "--out", str(tmp_path / "clip")]) == 2
+    assert f"{scene}:{line + 3}: key '{key}': must be a finite number" in one_error_line(capsys)
+    assert not (tmp_path / "clip").exists() and not (tmp_path / "clip.partial").exists()
+
+
+def test_the_suite_loader_names_the_scene_line_of_a_nan_in_one_line(tmp_path, capsys):
+    scene = write(tmp_path / "scene.yaml", TINY + "flight: {a: [.nan, 0]}\n")
+    suite = write(tmp_path / "suite.yaml", "name: s\nclips:\n  - {id: a, scene: scene.yaml}\n")
+    assert wavebench(["render-suite", str(suite), "--list"]) == 2
+    assert f"{scene}:4: key 'flight.a[0]': must be a finite number" in one_error_line(capsys)
+
+
+def test_a_nan_in_a_suites_overrides_names_the_suite_line(tmp_path, capsys):
+    write(tmp_path / "scene.yaml", TINY)
+    suite = write(tmp_path / "suite.yaml", "name: s\nclips:\n  - id: a\n    scene: scene.yaml\n"
+                                           "    overrides: {flight.a: [0, .inf]}\n")
+    assert wavebench(["render-suite", str(suite), "--list"]) == 2
+    assert f"{suite}:5: key 'clips[0].overrides.flight.a[1]': must be a finite number" in one_error_line(capsys)
+
+
+def test_nan_given_in_code_as_an_override_is_refused_too(tmp_path):
+    scene = write(tmp_path / "scene.yaml", TINY)
+    with pytest.raises(SpecError) as info:
+        resolve_scene(scene, {"flight": {"a": [math.nan, 0.0]}})
+    assert info.value.key == "flight.a"
