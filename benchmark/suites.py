@@ -379,6 +379,9 @@ def _check_mapping(doc: SpecDocument, where: tuple, allowed: set, required: set 
 
 
 def _resolve_clip(doc: SpecDocument, clip: dict, resolve: Resolver, preset: str | None) -> SuiteClip:
+    if "clip_id" in clip["overrides"]:
+        raise doc.error(clip["path"] + ("overrides", "clip_id"), "a clip's id is its entry's 'id' "
+                        "(checked as a name); overrides cannot set clip_id")
     overrides = {"clip_id": clip["id"], **clip["overrides"]}
     if preset is not None:
         overrides = _deep_merge({"render": {"preset": preset}}, overrides)  # a clip's own preset wins

@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 import importlib.util
 import math
+import re
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +23,9 @@ from generator.seeding import rng_for
 from generator.spec_errors import SpecDocument, load_yaml, parse_yaml_text
 
 FORMAT = "wavebench-scene/1"
+# A clip id names folders and result files: one path component, never "." or ".."
+# (the rule of benchmark.results.SAFE_NAME, which the harness checks again).
+CLIP_ID = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]{0,127}$")
 
 SWAYING_ITEM = {
     "position": Field(VECTOR, length=2, nullable=True, help="x, y in metres"),
@@ -228,6 +232,9 @@ def resolve_document(doc: SpecDocument) -> dict:
     spec = check(doc, (), SCHEMA, own)
     if spec["clip_id"] is None:
         spec["clip_id"] = Path(doc.file).stem
+    elif not CLIP_ID.match(spec["clip_id"]):
+        raise doc.error(("clip_id",), f"must be letters, digits, '.', '_' or '-' (a folder name, no '/'), "
+                        f"got {spec['clip_id']!r}")
     _resolve_camera(doc, spec)
     _resolve_presets(doc, spec)
     _resolve_frames(doc, spec)

@@ -136,3 +136,25 @@ def test_nan_given_in_code_as_an_override_is_refused_too(tmp_path):
     with pytest.raises(SpecError) as info:
         resolve_scene(scene, {"flight": {"a": [math.nan, 0.0]}})
     assert info.value.key == "flight.a"
+
+
+# --- 6. Clip ids that are paths ------------------------------------------------------------
+
+def test_a_scene_clip_id_that_is_a_path_is_refused(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(api, "run_worker", refuse_to_render)
+    scene = write(tmp_path / "scene.yaml", TINY + "clip_id: ../../..\n")
+    assert wavebench(["render", str(scene), "--out", str(tmp_path / "clip")]) == 2
+    assert f"{scene}:4: key 'clip_id': must be letters, digits" in one_error_line(capsys)
+
+
+@pytest.mark.parametrize("entry, line, key", [
+    ("  - {id: ../../.., scene: scene.yaml}\n", 3, "clips[0].id"),
+    ("  - {id: a, scene: scene.yaml, overrides: {clip_id: ../../..}}\n", 3, "clips[0].overrides.clip_id"),
+    ("  - sweep:\n      scene: scene.yaml\n      id: '../{x}'\n      axes: {x: {key: seed, values: [1]}}\n",
+     5, "clips[0].sweep.id"),
+])
+def test_the_suite_loader_refuses_path_like_clip_ids_with_file_line_and_key(tmp_path, capsys, entry, line, key):
+    write(tmp_path / "scene.yaml", TINY)
+    suite = write(tmp_path / "suite.yaml", "name: s\nclips:\n" + entry)
+    assert wavebench(["render-suite", str(suite), "--list"]) == 2
+    assert f"{suite}:{line}: key '{key}'" in one_error_line(capsys)
