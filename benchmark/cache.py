@@ -53,8 +53,13 @@ def default_cache_dir() -> Path:
     return cache_dir()
 
 
+def cache_root(cache_dir: Path | None = None) -> Path:
+    """The cache folder as an absolute path (renderers and manifests never see a relative one)."""
+    return Path(cache_dir or default_cache_dir()).absolute()
+
+
 def clips_dir(cache_dir: Path | None = None) -> Path:
-    return Path(cache_dir or default_cache_dir()) / "clips"
+    return cache_root(cache_dir) / "clips"
 
 
 def expected_frames(clip: SuiteClip) -> int | None:
@@ -101,7 +106,7 @@ def render_suite(suite: Suite, executor: str = "local", workers: int = 1, preset
     broken = [(cid, why) for cid, why in broken if why]
     if broken:
         raise SuiteRenderError([RenderResult("", cid, False, False, 0.0, 0.0, why) for cid, why in broken])
-    write_manifest(suite, keys, folders, effective_preset, Path(cache_dir or default_cache_dir()))
+    write_manifest(suite, keys, folders, effective_preset, cache_root(cache_dir))
     rendered = [r for r in results if r.rendered]
     return RenderReport(folders=folders, rendered=rendered, reused=len(suite.clips) - len(rendered),
                         seconds=time.monotonic() - start)

@@ -10,6 +10,7 @@ leaks from one clip into the next.
 """
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from collections import deque
@@ -69,8 +70,20 @@ def run_worker(partial: Path, progress=None) -> None:
         raise RenderError(f"the render worker failed (exit {proc.returncode}); log: {log_path}\n" + "\n".join(tail))
 
 
-def render_spec(spec: dict, out_dir: str | Path, progress=None) -> Path:
+def out_path(out_dir: str | Path) -> Path:
+    """The clip folder to write, absolute and with symbolic links resolved: the render worker
+    runs in the repository, and a finished clip replaces the folder a link points to."""
     out_dir = Path(out_dir)
+    if out_dir.is_symlink() and not out_dir.exists():
+        raise SpecError(str(out_dir), None, "--out", f"is a symbolic link to nothing ({os.readlink(out_dir)})")
+    try:
+        return out_dir.resolve()
+    except (OSError, RuntimeError) as exc:
+        raise SpecError(str(out_dir), None, "--out", f"cannot resolve the path: {exc}") from None
+
+
+def render_spec(spec: dict, out_dir: str | Path, progress=None) -> Path:
+    out_dir = out_path(out_dir)
     if clip.same_clip(out_dir, spec):
         return out_dir
     _check_out_dir(out_dir)

@@ -138,6 +138,49 @@ def test_nan_given_in_code_as_an_override_is_refused_too(tmp_path):
     assert info.value.key == "flight.a"
 
 
+# --- 3 and 4. Relative and symlinked --out, relative --cache-dir ---------------------------
+
+def test_a_relative_out_works_from_outside_the_repository(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(api, "run_worker", fake_worker)
+    write(tmp_path / "scene.yaml", TINY)
+    monkeypatch.chdir(tmp_path)
+    assert wavebench(["render", "scene.yaml", "--out", "out/clip"]) == 0
+    assert (tmp_path / "out" / "clip" / "COMPLETE").is_file()
+    assert not (tmp_path / "out" / "clip.partial").exists()
+
+
+def test_an_out_that_is_a_symlink_to_an_empty_folder_receives_the_clip(tmp_path, monkeypatch):
+    monkeypatch.setattr(api, "run_worker", fake_worker)
+    scene = write(tmp_path / "scene.yaml", TINY)
+    (tmp_path / "disk" / "target").mkdir(parents=True)
+    link = tmp_path / "link"
+    link.symlink_to(tmp_path / "disk" / "target", target_is_directory=True)
+    assert wavebench(["render", str(scene), "--out", str(link)]) == 0
+    assert link.is_symlink() and (link / "COMPLETE").is_file()
+    assert not (tmp_path / "disk" / "target.partial").exists() and not (tmp_path / "link.partial").exists()
+
+
+def test_an_out_that_is_a_symlink_to_nothing_is_refused_before_rendering(tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(api, "run_worker", refuse_to_render)
+    scene = write(tmp_path / "scene.yaml", TINY)
+    link = tmp_path / "link"
+    link.symlink_to(tmp_path / "nowhere")
+    assert wavebench(["render", str(scene), "--out", str(link)]) == 2
+    assert f"{link}: key '--out': is a symbolic link to nothing" in one_error_line(capsys)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link", "scene.yaml"]
+
+
+def test_a_relative_cache_dir_is_recorded_as_an_absolute_folder(tmp_path, monkeypatch):
+    write(tmp_path / "scenes" / "tiny.yaml", "name: tiny\nnum_frames: 2\n")
+    suite_file = write(tmp_path / "scenes" / "suite.yaml", "name: one\nclips:\n  - {id: a, scene: tiny.yaml}\n")
+    suite = load_suite(suite_file, resolve=standin.resolve_scene, versions=Versions("0.1.0", "5.0.1"))
+    monkeypatch.chdir(tmp_path)
+    report = render_suite(suite, cache_dir=Path("cache"), progress=False, renderer="test_suites_standin:render_scene")
+    manifest = json.loads(next((tmp_path / "cache" / "suites" / "one").glob("*.json")).read_text())
+    assert report.folders[0].is_absolute() and Path(manifest["clips"][0]["folder"]).is_absolute()
+    assert (Path(manifest["clips"][0]["folder"]) / "COMPLETE").is_file()
+
+
 # --- 6. Clip ids that are paths ------------------------------------------------------------
 
 def test_a_scene_clip_id_that_is_a_path_is_refused(tmp_path, capsys, monkeypatch):
