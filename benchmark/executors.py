@@ -16,7 +16,6 @@ two tqdm bars: clips, and frames (counted from the PNGs in the ``.partial`` fold
 """
 from __future__ import annotations
 
-import fcntl
 import importlib
 import io
 import os
@@ -37,6 +36,8 @@ from pathlib import Path
 from typing import Callable, Iterable
 
 from tqdm import tqdm
+
+from generator.clip import out_lock
 
 DEFAULT_RENDERER = "generator.api:render_scene"
 EXECUTORS = ("local", "ray")
@@ -77,17 +78,10 @@ def partial_dir(out_dir: Path) -> Path:
     return out_dir.with_name(out_dir.name + ".partial")
 
 
-@contextmanager
 def key_lock(out_dir: Path):
-    """An exclusive lock on <out_dir>.lock: one renderer per clip key at a time."""
-    out_dir.parent.mkdir(parents=True, exist_ok=True)
-    lock_path = out_dir.with_name(out_dir.name + ".lock")
-    with open(lock_path, "a") as handle:
-        fcntl.flock(handle, fcntl.LOCK_EX)
-        try:
-            yield
-        finally:
-            fcntl.flock(handle, fcntl.LOCK_UN)
+    """An exclusive lock on <out_dir>.lock: one renderer per clip key at a time. It is the
+    generator's own lock on a clip folder being written, which the renderer takes again."""
+    return out_lock(out_dir, wait=True)
 
 
 def load_renderer(spec: str) -> Callable:

@@ -83,7 +83,17 @@ def out_path(out_dir: str | Path) -> Path:
 
 
 def render_spec(spec: dict, out_dir: str | Path, progress=None) -> Path:
+    """Render `spec` into `out_dir` while holding its lock; another render writing the same
+    folder is refused at once (a SpecError), before anything is written."""
     out_dir = out_path(out_dir)
+    try:
+        with clip.out_lock(out_dir, wait=False):
+            return _render_locked(spec, out_dir, progress)
+    except clip.FolderBusy as exc:
+        raise SpecError(str(out_dir), None, "--out", f"{exc}; wait for it, or choose another --out") from None
+
+
+def _render_locked(spec: dict, out_dir: Path, progress) -> Path:
     if clip.same_clip(out_dir, spec):
         return out_dir
     _check_out_dir(out_dir)

@@ -3,14 +3,18 @@
 Plain Python. A clip is rendered into `<clip>.partial/`; the worker fills frames/, exr/
 and gt/ (per-frame ground truth); ``finish_clip`` assembles annotations.json (adding each
 frame's ground-plane homography to the previous frame), the preview video and COMPLETE,
-then renames the folder to `<clip>/`.
+then renames the folder to `<clip>/`. While a clip folder is written, its writer holds
+`<clip>.lock` (``out_lock``), so two renders never write one folder at once.
 """
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import json
 import os
 import shutil
+import threading
+from contextlib import contextmanager
 from pathlib import Path
 
 import cv2
@@ -24,6 +28,11 @@ from generator.world import world_ground_truth
 
 FORMAT = "wavebench-clip/1"
 EXR_CHANNELS = {"depth": "Depth.V", "instance_id": "IndexOB.V"}
+_held_locks = threading.local()  # .files: (st_dev, st_ino) of the lock files this thread holds
+
+
+class FolderBusy(RuntimeError):
+    """Another process holds the lock of the clip folder (out_lock with wait=False)."""
 
 
 def frame_name(index: int) -> str:
@@ -32,6 +41,33 @@ def frame_name(index: int) -> str:
 
 def partial_dir(out_dir: Path) -> Path:
     return out_dir.with_name(out_dir.name + ".partial")
+
+
+@contextmanager
+def out_lock(out_dir: Path, wait: bool = True):
+    """Hold the exclusive lock `<out_dir>.lock` while the clip folder `out_dir` is written.
+    Another process waits for it, or with wait=False gets FolderBusy at once. A thread that
+    holds it already goes on (the suite executor holds it and then calls the renderer, which
+    takes it again); the lock file is known by its inode, whatever path names it."""
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    lock_path = out_dir.with_name(out_dir.name + ".lock")
+    held = _held_locks.__dict__.setdefault("files", set())
+    with open(lock_path, "a") as handle:
+        info = os.fstat(handle.fileno())
+        identity = (info.st_dev, info.st_ino)
+        if identity in held:
+            yield
+            return
+        try:
+            fcntl.flock(handle, fcntl.LOCK_EX | (0 if wait else fcntl.LOCK_NB))
+        except BlockingIOError:
+            raise FolderBusy(f"another render is writing this clip folder now (it holds {lock_path})") from None
+        held.add(identity)
+        try:
+            yield
+        finally:
+            held.discard(identity)
+            fcntl.flock(handle, fcntl.LOCK_UN)
 
 
 def dump_spec(spec: dict) -> str:

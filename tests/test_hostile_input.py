@@ -181,6 +181,31 @@ def test_a_relative_cache_dir_is_recorded_as_an_absolute_folder(tmp_path, monkey
     assert (Path(manifest["clips"][0]["folder"]) / "COMPLETE").is_file()
 
 
+# --- 5. Two renders into one folder --------------------------------------------------------
+
+def test_a_second_render_into_a_folder_being_written_is_refused_and_touches_nothing(tmp_path, capsys,
+                                                                                   monkeypatch):
+    monkeypatch.setattr(api, "run_worker", refuse_to_render)
+    scene = write(tmp_path / "scene.yaml", TINY)
+    first_work = write(tmp_path / "clip.partial" / "scene.resolved.yaml", "the first render's spec\n")
+    with open(tmp_path / "clip.lock", "a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)  # as the first render holds it
+        assert wavebench(["render", str(scene), "--out", str(tmp_path / "clip")]) == 2
+    assert "key '--out': another render is writing this clip folder now" in one_error_line(capsys)
+    assert first_work.read_text() == "the first render's spec\n"
+    assert not (tmp_path / "clip").exists()
+
+
+def test_the_suite_executor_and_the_renderer_share_one_lock_without_deadlock(tmp_path, monkeypatch):
+    """render-suite holds <key>.lock and calls render_scene, which takes the same lock again."""
+    from benchmark.executors import key_lock
+    monkeypatch.setattr(api, "run_worker", fake_worker)
+    scene = write(tmp_path / "scene.yaml", TINY)
+    with key_lock(tmp_path / "key"):
+        assert api.render_scene(scene, tmp_path / "key") == tmp_path / "key"
+    assert (tmp_path / "key" / "COMPLETE").is_file()
+
+
 # --- 6. Clip ids that are paths ------------------------------------------------------------
 
 def test_a_scene_clip_id_that_is_a_path_is_refused(tmp_path, capsys, monkeypatch):
