@@ -22,11 +22,14 @@ import test_suites_standin as standin
 
 from benchmark.cache import render_suite
 from benchmark.cli import main as wavebench
+from benchmark.realism.sources import open_source
 from benchmark.suites import Versions, load_suite
+from benchmark.truth import ClipError
 from detector_adapters.registry import load_registration
 from generator import api
 from generator.api import resolve_scene
 from generator.spec_errors import MAX_ALIAS_VALUES, SpecError
+from handmade_clips import Figure, write_clip
 
 TINY = "duration: 0.034\ncamera: {resolution: [32, 24]}\nrender: {preview: false}\n"
 ALIAS_BOMB = 'a: &a ["lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol", "lol"]\n' + "".join(
@@ -91,6 +94,14 @@ def test_render_and_render_suite_refuse_hostile_files_with_one_line(tmp_path, ca
     assert wavebench(["render-suite", str(path), "--list"]) == 2
     assert words in one_error_line(capsys)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["hostile.yaml"]
+
+
+def test_the_realism_report_reads_a_clips_resolved_scene_with_the_same_loader(tmp_path):
+    clip = write_clip(tmp_path, "clip", [Figure(1, "wave_both", 80, 90)], num_frames=2, fps=15.0)
+    write(clip / "scene.resolved.yaml", HOSTILE["latin-1"][0])
+    with pytest.raises(ClipError) as info:
+        open_source(clip)
+    assert str(info.value).startswith(f"{clip / 'scene.resolved.yaml'}:2: key '<root>': not UTF-8 text")
 
 
 def test_anchors_and_aliases_of_ordinary_size_still_work(tmp_path):

@@ -7,7 +7,8 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-import yaml
+
+from generator.spec_errors import SpecError, load_yaml
 
 from ..truth import ClipError, check_complete
 from . import regions as rg
@@ -157,13 +158,14 @@ class ClipSource(Source):
 
     def _sun(self):
         spec_path = self.path / "scene.resolved.yaml"
-        try:
-            light = (yaml.safe_load(spec_path.read_text()) or {}).get("light") or {}
-        except FileNotFoundError:
+        if not spec_path.is_file():
             self.notes.append("no scene.resolved.yaml: no sun, no shadow region")
             return None
-        except yaml.YAMLError as exc:
-            raise ClipError(f"{spec_path}: not valid YAML ({exc})") from None
+        try:
+            spec = load_yaml(spec_path).data
+        except SpecError as exc:
+            raise ClipError(str(exc)) from None
+        light = (spec.get("light") if isinstance(spec, dict) else None) or {}
         el, az = light.get("sun_elevation_deg"), light.get("sun_azimuth_deg")
         if el is None or az is None:
             self.notes.append(f"{spec_path.name} names no sun elevation/azimuth: no shadow region")
