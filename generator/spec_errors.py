@@ -6,9 +6,10 @@ Plain Python (no Blender). Every validator reports problems as
     scenes/demo.yaml:14: key 'camera.fps': must be a number between 1 and 240, got 'fast'
 
 Every file is read the same way, whatever it holds (scene, suite, adapter registration,
-real-footage labels): UTF-8 only; no NaN or infinity anywhere; no alias that names a
-collection containing itself; and aliases may repeat at most ``MAX_ALIAS_VALUES`` values in
-all, so a small file can never expand into millions of values (a YAML "billion laughs").
+real-footage labels): a regular file of at most ``MAX_FILE_BYTES``; UTF-8 only; no NaN or
+infinity anywhere; no alias that names a collection containing itself; and aliases may
+repeat at most ``MAX_ALIAS_VALUES`` values in all, so a small file can never expand into
+millions of values (a YAML "billion laughs").
 """
 from __future__ import annotations
 
@@ -21,6 +22,7 @@ import yaml
 
 KeyPath = tuple  # e.g. ("actors", 0, "action") ; ints index lists
 MAX_ALIAS_VALUES = 20_000  # the largest suite in scenes/ holds ~1,500 values in all
+MAX_FILE_BYTES = 16 * 2**20  # the largest YAML file in the repository is ~12 kB
 
 
 class SpecError(ValueError):
@@ -184,12 +186,18 @@ def parse_yaml_text(text: str, file: str) -> SpecDocument:
 
 def load_yaml(path: str | Path) -> SpecDocument:
     path = Path(path)
+    if path.exists() and not path.is_file():
+        raise SpecError(str(path), None, "<root>", "not a regular file")
     try:
-        data = path.read_bytes()
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_FILE_BYTES + 1)
     except FileNotFoundError:
         raise SpecError(str(path), None, "<root>", "file not found") from None
     except OSError as exc:
         raise SpecError(str(path), None, "<root>", f"cannot read: {exc.strerror}") from None
+    if len(data) > MAX_FILE_BYTES:
+        raise SpecError(str(path), None, "<root>", f"larger than {MAX_FILE_BYTES // 2**20} MB, the limit "
+                        "for a YAML file")
     return parse_yaml_text(utf8_text(data, str(path)), str(path))
 
 

@@ -28,7 +28,7 @@ from benchmark.truth import ClipError
 from detector_adapters.registry import load_registration
 from generator import api
 from generator.api import resolve_scene
-from generator.spec_errors import MAX_ALIAS_VALUES, SpecError
+from generator.spec_errors import MAX_ALIAS_VALUES, MAX_FILE_BYTES, SpecError
 from handmade_clips import Figure, write_clip
 
 TINY = "duration: 0.034\ncamera: {resolution: [32, 24]}\nrender: {preview: false}\n"
@@ -94,6 +94,16 @@ def test_render_and_render_suite_refuse_hostile_files_with_one_line(tmp_path, ca
     assert wavebench(["render-suite", str(path), "--list"]) == 2
     assert words in one_error_line(capsys)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["hostile.yaml"]
+
+
+def test_a_huge_file_or_a_device_is_refused_without_reading_it_to_the_end(tmp_path, capsys):
+    huge = tmp_path / "huge.yaml"
+    with open(huge, "wb") as handle:
+        handle.truncate(MAX_FILE_BYTES + 1)  # sparse: no disk used
+    assert wavebench(["render", str(huge), "--out", str(tmp_path / "clip")]) == 2
+    assert f"{huge}: key '<root>': larger than 16 MB" in one_error_line(capsys)
+    assert wavebench(["render", "/dev/zero", "--out", str(tmp_path / "clip")]) == 2
+    assert "/dev/zero: key '<root>': not a regular file" in one_error_line(capsys)
 
 
 def test_the_realism_report_reads_a_clips_resolved_scene_with_the_same_loader(tmp_path):
