@@ -8,197 +8,32 @@ docs/metrics.md.
 """
 from __future__ import annotations
 
-import statistics
 from collections import defaultdict
-from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable
-
-import numpy as np
 
 from . import stats
+from .metrics import (BOOTSTRAP_METHOD, BOOTSTRAP_MIN_CLIPS, CLIP_RATES, COLUMNS, IN_ROW, INTERVAL_METHODS, PAIRED,
+                      PERIODICITY_WINDOW_S, bootstrap_intervals, counted_signal, rate, rate_cell, table3,
+                      window_note, without_boxes)
 from .results import atomic_write_bytes, atomic_write_json
 from .truth import CONDITION_KEYS
 
 LEADERBOARD_SCHEMA = "wavebench-leaderboard/2"
 UPPER_BOUND_NOTE = "it reads the ground truth; it checks the scorer and bounds every metric"
-PERIODICITY_WINDOW_S = 4.0  # the paper's window N = 4 x fps: a detector cannot call a track periodic sooner
-DETECTED = ("correct", "detected")  # "detected": a real clip without boxes, judged in time only
-INTERVAL_METHODS = {
-    "rates over clips (DR, FDR, MR, FDR walk/run/no-signal, trial success)": "Wilson score interval, 95 %",
-    "precision, recall, FA/min, TTD median": (f"percentile bootstrap over clips, 95 %, "
-                                              f"{stats.BOOTSTRAP_RESAMPLES} resamples, seed {stats.BOOTSTRAP_SEED}"),
-}
-
-
-def without_boxes(r: dict) -> bool:
-    """A real clip labelled without boxes (judged in time only)."""
-    return r["score"].get("box_metrics") is False
-
-
-def _counted_signal(r: dict) -> bool:
-    """A waving clip that counts towards DR / MR. The oracle reads boxes: a clip without
-    boxes gives it nothing to read, so it is left out of the upper bound's rates."""
-    return r["score"]["kind"] == "signal" and not (r.get("upper_bound") and without_boxes(r))
-
-
-@dataclass(frozen=True)
-class ClipRate:
-    """A rate over clips, declared once: which clips form the denominator, which are hits.
-
-    It feeds the leaderboard value, its counts and interval, the paired comparisons, the
-    sim-vs-real bootstrap and the regression gate.
-    """
-
-    name: str
-    label: str
-    member: Callable[[dict], bool]
-    hit: Callable[[dict], bool]
-    higher_is_better: bool
-
-
-def _no_signal(group=None):
-    return lambda r: r["score"]["kind"] == "no_signal" and (group is None or r["score"].get("table3_group") == group)
-
-
-CLIP_RATES = {rate.name: rate for rate in (
-    ClipRate("dr", "DR", _counted_signal, lambda r: r["score"]["outcome"] in DETECTED, True),
-    ClipRate("fdr", "FDR", lambda r: _counted_signal(r) and not without_boxes(r),
-             lambda r: r["score"]["outcome"] == "false_positive", False),
-    ClipRate("mr", "MR", _counted_signal,
-             lambda r: r["score"]["outcome"] not in (*DETECTED, "false_positive"), False),
-    ClipRate("fdr_walk", "FDR walk", _no_signal("walk"), lambda r: r["score"]["outcome"] == "false_detection", False),
-    ClipRate("fdr_run", "FDR run", _no_signal("run"), lambda r: r["score"]["outcome"] == "false_detection", False),
-    ClipRate("fdr_walk_run", "FDR walk+run", _no_signal("walk_run"),
-             lambda r: r["score"]["outcome"] == "false_detection", False),
-    ClipRate("no_signal_fdr", "FDR no-signal", _no_signal(), lambda r: r["score"]["outcome"] == "false_detection", False),
-    ClipRate("trial_success", "trial success", lambda r: bool(r["score"].get("trial")),
-             lambda r: r["score"]["trial"]["outcome"] == "success", True),
-)}
-TABLE3_RATES = {"walk": "fdr_walk", "run": "fdr_run", "walk_run": "fdr_walk_run"}
-
-
-def _ratio(num: float, den: float):
-    return num / den if den else None
-
-
-def rate(results: list[dict], name: str) -> dict:
-    """{k, n, value, ci95} of one clip rate over `results`."""
-    spec = CLIP_RATES[name]
-    members = [r for r in results if spec.member(r)]
-    k = sum(bool(spec.hit(r)) for r in members)
-    interval = stats.wilson(k, len(members))
-    return {"k": k, "n": len(members), "value": _ratio(k, len(members)),
-            "ci95": list(interval) if interval else None}
-
-
-def window_note(r: dict, window_s: float = PERIODICITY_WINDOW_S) -> str | None:
-    """A warning when the clip (after the gesture starts, on a waving clip) is shorter than the
-    periodicity window: a detector that needs the window cannot decide, so a miss or a
-    `clean` says little."""
-    fps, frames = r.get("fps"), r.get("num_frames")
-    if not fps or frames is None:
-        return None
-    start = r["score"].get("gesture_start_frame") if r["score"]["kind"] == "signal" else 0
-    span = (frames - (start or 0)) / fps
-    if span >= window_s:
-        return None
-    what = "after the gesture starts" if r["score"]["kind"] == "signal" else "in all"
-    return (f"{span:.1f} s {what}, shorter than the {window_s:g} s periodicity window "
-            f"(the paper's N = 4 x fps): a detector cannot decide here")
 
 
 def summarize(results: list[dict], intervals: bool = True) -> dict:
-    """Every leaderboard metric over a set of per-clip results of one adapter.
+    """Every declared metric (benchmark/metrics.py) over a set of per-clip results of one adapter,
+    with each clip rate's counts and interval and the Table III groups.
 
     `intervals=False` skips the bootstrap intervals (the breakdowns keep their Wilson ones).
     """
-    scores = [r["score"] for r in results]
-    ok = [r for r in results if r["status"] == "ok"]
-    signal = [s for s in scores if s["kind"] == "signal"]
-    no_signal = [s for s in scores if s["kind"] == "no_signal"]
-    rates = {name: rate(results, name) for name in CLIP_RATES}
-    table3 = {group: {"n": rates[name]["n"], "fdr": rates[name]["value"]}  # counts, interval: rates[fdr_<group>]
-              for group, name in TABLE3_RATES.items() if rates[name]["n"]}
-    trials = [s["trial"] for s in scores if s.get("trial")]
-    successes = [t for t in trials if t["outcome"] == "success"]
-    ttd = sorted(s["time_to_detection_s"] for s in signal if s["time_to_detection_s"] is not None)
-    tp = sum(s["frame_tp"] for s in scores)
-    fp = sum(s["frame_fp"] for s in scores)
-    fn = sum(s["frame_fn"] for s in scores)
-    false_alarms = sum(r["score"]["false_alarms"] for r in ok)
-    ok_minutes = sum(r["score"]["duration_s"] for r in ok) / 60.0
-    reported_frames = sum(r["runtime"]["frames_reported"] for r in ok)
-    ok_frames = sum(r["num_frames"] for r in ok)
-    metrics = {
-        "clips": len(results), "errors": len(results) - len(ok),
-        "signal_clips": len(signal),
-        "signal_clips_without_boxes": sum(s.get("box_metrics") is False for s in signal),
-        "upper_bound_clips_left_out": sum(r["score"]["kind"] == "signal" and not _counted_signal(r) for r in results),
-        "dr": rates["dr"]["value"], "fdr": rates["fdr"]["value"], "mr": rates["mr"]["value"],
-        "no_signal_clips": len(no_signal),
-        "no_signal_fdr": rates["no_signal_fdr"]["value"],
-        "table3": table3,
-        "trials": len(trials), "trial_success": rates["trial_success"]["value"],
-        "trial_mean_tries": statistics.fmean(t["tries"] for t in successes if t["tries"]) if any(t["tries"] for t in successes) else None,
-        "ttd_median_s": statistics.median(ttd) if ttd else None,
-        "ttd_mean_s": statistics.fmean(ttd) if ttd else None,
-        "ttd_s": ttd,
-        "false_alarms": false_alarms, "minutes": ok_minutes,
-        "false_alarms_per_min": _ratio(false_alarms, ok_minutes),
-        "frame_tp": tp, "frame_fp": fp, "frame_fn": fn,
-        "precision": _ratio(tp, tp + fp), "recall": _ratio(tp, tp + fn),
-        "ms_per_frame": _ratio(sum(r["runtime"]["ms_total_reported"] for r in ok), reported_frames),
-        "wall_ms_per_frame": _ratio(1000.0 * sum(r["runtime"]["wall_s"] for r in ok), ok_frames),
-        "stage_ms_per_frame": _stage_means(ok),
-        "rates": rates,
-        "clips_shorter_than_window": sum(window_note(r) is not None for r in results),
-    }
+    metrics = {metric.name: metric.compute(results) for metric in IN_ROW}
+    metrics["rates"] = {name: rate(results, name) for name in CLIP_RATES}
+    metrics["table3"] = table3(results)
     if intervals:
         metrics["ci95"] = bootstrap_intervals(results)
     return metrics
-
-
-def _frac(num: np.ndarray, den: np.ndarray) -> np.ndarray:
-    with np.errstate(invalid="ignore", divide="ignore"):
-        return np.where(den > 0, num / np.where(den > 0, den, 1), np.nan)
-
-
-BOOTSTRAP_MIN_CLIPS = 5  # fewer clips carrying a quantity: no bootstrap interval (it would be degenerate)
-
-
-def bootstrap_intervals(results: list[dict]) -> dict:
-    """Seeded bootstrap over clips for the metrics that are not one rate over clips; None for a
-    metric carried by fewer than BOOTSTRAP_MIN_CLIPS clips."""
-    scores = [r["score"] for r in results]
-    tp = np.array([s["frame_tp"] for s in scores], dtype=float)
-    fp = np.array([s["frame_fp"] for s in scores], dtype=float)
-    fn = np.array([s["frame_fn"] for s in scores], dtype=float)
-    ok = [r for r in results if r["status"] == "ok"]
-    ttd = [s["time_to_detection_s"] for s in scores if s["kind"] == "signal" and s["time_to_detection_s"] is not None]
-    ratio = lambda a, b: _frac(a.sum(1), a.sum(1) + b.sum(1))  # noqa: E731
-    plans = {  # metric: (clips that carry it, statistic, per-clip columns)
-        "precision": (int(((tp + fp) > 0).sum()), ratio, [tp, fp]),
-        "recall": (int(((tp + fn) > 0).sum()), ratio, [tp, fn]),
-        "false_alarms_per_min": (len(ok), lambda a, m: _frac(a.sum(1), m.sum(1)),
-                                 [[r["score"]["false_alarms"] for r in ok], [r["score"]["duration_s"] / 60.0 for r in ok]]),
-        "ttd_median_s": (len(ttd), lambda t: np.median(t, axis=1), [ttd]),
-    }
-    out = {}
-    for name, (carriers, statistic, columns) in plans.items():
-        interval = stats.bootstrap(statistic, columns) if carriers >= BOOTSTRAP_MIN_CLIPS else None
-        out[name] = list(interval) if interval else None
-    return out
-
-
-def _stage_means(results: list[dict]) -> dict:
-    """Mean ms per frame of every stage the adapter reports (the rows of the paper's Table V)."""
-    sums: dict = defaultdict(lambda: [0.0, 0])
-    for r in results:
-        for stage, (total, count) in (r["runtime"].get("stages_ms") or {}).items():
-            sums[stage][0] += total
-            sums[stage][1] += count
-    return {stage: total / count for stage, (total, count) in sums.items() if count}
 
 
 def condition_value(value) -> str:
@@ -257,7 +92,7 @@ def clip_table(results: list[dict]) -> list[dict]:
             notes.append(short)
         outcomes = {}
         for r in sorted(members, key=lambda r: r["adapter"]):
-            left_out = r["score"]["kind"] == "signal" and not _counted_signal(r)
+            left_out = r["score"]["kind"] == "signal" and not counted_signal(r)
             trial = r["score"].get("trial")
             outcomes[r["adapter"]] = {
                 "outcome": r["score"]["outcome"], "counted": not left_out,
@@ -287,7 +122,7 @@ def results_from_clip_table(board: dict) -> list[dict]:
     return out
 
 
-PAIRED_METRICS = ("dr", "no_signal_fdr", "trial_success")
+PAIRED_METRICS = PAIRED  # the clip rates declared `paired`
 PAIRED_ALPHA = 0.05
 PAIRED_SHOWN = 12  # rows of the comparison table in the Markdown and on the page
 PAIRED_METHOD = ("exact McNemar test (two-sided sign test on the clips where exactly one of the two adapters "
@@ -362,77 +197,8 @@ def _sum_warnings(members: list[dict]) -> dict:
     return dict(sorted(total.items()))
 
 
-def pct(value) -> str:
-    return "n/a" if value is None else f"{100.0 * value:.1f} %"
-
-
-def num(value, digits: int = 2) -> str:
-    return "n/a" if value is None else f"{value:.{digits}f}"
-
-
-def _bounds(ci, scale: float = 100.0, digits: int = 0) -> str:
-    return "" if not ci else f" [{scale * ci[0]:.{digits}f}, {scale * ci[1]:.{digits}f}]"
-
-
-def rate_cell(m: dict, name: str) -> str:
-    """'60 % [23, 88] (3/5)': the rate, its 95 % interval and its clips; 'n/a' with no clip to count."""
-    r = (m.get("rates") or {}).get(name)
-    if r is None:  # a leaderboard of the first schema: no counts
-        return pct(m.get(name))
-    if not r["n"]:
-        return "n/a"
-    return f"{100.0 * r['value']:.0f} %{_bounds(r['ci95'])} ({r['k']}/{r['n']})"
-
-
-def _boot_bounds(m: dict, name: str, scale: float = 100.0, digits: int = 0) -> str:
-    ci = m.get("ci95")
-    if ci is None:  # a breakdown cell, or a leaderboard of the first schema
-        return ""
-    return _bounds(ci[name], scale, digits) if ci.get(name) else " [few clips]"
-
-
-def _boxes_cell(m: dict, name: str, k: int, n: int) -> str:
-    if m.get(name) is None:
-        return "n/a"
-    return f"{100.0 * m[name]:.0f} %{_boot_bounds(m, name)} ({k}/{n})"
-
-
-def ttd_cell(m: dict) -> str:
-    if m.get("ttd_median_s") is None:
-        return "n/a"
-    return f"{m['ttd_median_s']:.2f}{_boot_bounds(m, 'ttd_median_s', 1.0, 2)} (n={len(m.get('ttd_s') or []) or '?'})"
-
-
-def fa_cell(m: dict) -> str:
-    if m.get("false_alarms_per_min") is None:
-        return "n/a"
-    ci = _boot_bounds(m, "false_alarms_per_min", 1.0, 2)
-    if "false_alarms" not in m:
-        return num(m["false_alarms_per_min"])
-    return f"{m['false_alarms_per_min']:.2f}{ci} ({m['false_alarms']} in {m['minutes']:.1f} min)"
-
-
 def display_name(row: dict) -> str:
     return f"{row['adapter']} (upper bound)" if row["upper_bound"] else row["adapter"]
-
-
-COLUMNS = [  # (header, getter) shared by the Markdown and the HTML tables
-    ("DR", lambda m: rate_cell(m, "dr")),
-    ("FDR", lambda m: rate_cell(m, "fdr")),
-    ("MR", lambda m: rate_cell(m, "mr")),
-    ("FDR walk", lambda m: rate_cell(m, "fdr_walk")),
-    ("FDR run", lambda m: rate_cell(m, "fdr_run")),
-    ("FDR no-signal", lambda m: rate_cell(m, "no_signal_fdr")),
-    ("trial success", lambda m: rate_cell(m, "trial_success")),
-    ("TTD median s", ttd_cell),
-    ("FA/min", fa_cell),
-    ("precision", lambda m: _boxes_cell(m, "precision", m.get("frame_tp", 0), m.get("frame_tp", 0) + m.get("frame_fp", 0))),
-    ("recall", lambda m: _boxes_cell(m, "recall", m.get("frame_tp", 0), m.get("frame_tp", 0) + m.get("frame_fn", 0))),
-    ("ms/frame", lambda m: num(m["ms_per_frame"])),
-    ("wall ms/frame", lambda m: num(m["wall_ms_per_frame"])),
-    ("errors", lambda m: f"{m['errors']}/{m['clips']}"),
-]
-BREAKDOWN_COLUMNS = [c for c in COLUMNS if c[0] in ("DR", "FDR", "FDR no-signal", "trial success", "FA/min", "recall")]
 
 
 def stamp_line(board: dict) -> str:
@@ -450,7 +216,7 @@ def reading_notes(board: dict) -> list[str]:
     rows = board["rows"]
     notes = [f"Each rate over clips: value, 95 % Wilson interval in percent, and (hits/clips). Precision and "
              f"recall: (matched boxes/boxes) over frames, TTD median: (n detected clips), FA/min: (false alarms "
-             f"in minutes run); their interval is a {INTERVAL_METHODS['precision, recall, FA/min, TTD median']}, "
+             f"in minutes run); their interval is a {BOOTSTRAP_METHOD}, "
              f"given when at least {BOOTSTRAP_MIN_CLIPS} clips carry the quantity ('few clips' otherwise)."]
     if len(board["clips"]) < SMALL_SUITE_CLIPS:
         notes.append(f"Only {len(board['clips'])} clips: the intervals are wide and these are not the paper's "

@@ -1,6 +1,6 @@
 """Comparing a scored suite with a stored baseline leaderboard (tolerances: docs/metrics.md).
 
-Each tolerance is absolute, in the metric's own unit (fractions for rates). A metric
+Every metric declared with a tolerance (benchmark/metrics.py) is compared. Each tolerance is absolute, in the metric's own unit (fractions for rates). A metric
 regresses when it moves in its bad direction by more than its tolerance and, when the
 baseline gives the metric a 95 % interval, the current value also falls outside that
 interval on the bad side: a change the baseline's own sample size cannot tell from noise
@@ -12,19 +12,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-HIGHER, LOWER = "higher", "lower"
+from .metrics import GATED, HIGHER, METRICS, RUNTIME_METRIC
 
-TOLERANCES = {  # metric: (better direction, absolute tolerance)
-    "dr": (HIGHER, 0.05),
-    "fdr": (LOWER, 0.05),
-    "no_signal_fdr": (LOWER, 0.05),
-    "trial_success": (HIGHER, 0.10),
-    "precision": (HIGHER, 0.05),
-    "recall": (HIGHER, 0.05),
-    "false_alarms_per_min": (LOWER, 0.5),
-    "ttd_median_s": (LOWER, 0.5),
-    "errors": (LOWER, 0),
-}
+TOLERANCES = {m.name: (m.better, m.tolerance) for m in GATED}  # metric: (better direction, absolute tolerance)
 EPS = 1e-12
 
 
@@ -90,7 +80,8 @@ def compare(baseline: dict, current: dict, runtime_tolerance: float | None = Non
             findings.append(_check(name, metric, base_metrics.get(metric), row["metrics"].get(metric),
                                    direction, tolerance, baseline_interval(base_metrics, metric)))
         if runtime_tolerance is not None:
-            base = base_metrics.get("ms_per_frame")
+            base = base_metrics.get(RUNTIME_METRIC)
             allowed = None if base is None else base * runtime_tolerance
-            findings.append(_check(name, "ms_per_frame", base, row["metrics"].get("ms_per_frame"), LOWER, allowed or 0.0))
+            findings.append(_check(name, RUNTIME_METRIC, base, row["metrics"].get(RUNTIME_METRIC),
+                                   METRICS[RUNTIME_METRIC].better, allowed or 0.0))
     return findings

@@ -15,9 +15,10 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402  (the backend must be chosen first)
 
-from .leaderboard import (BREAKDOWN_COLUMNS, CLIP_RATES, COLUMNS, NO_PREVIEW, NO_VIDEO, PAIRED_SHOWN,  # noqa: E402
-                          UPPER_BOUND_NOTE, clip_conditions, clip_media, condition_order, display_name,
-                          outcome_text, paired_lines, reading_notes, stamp_line)
+from .leaderboard import (NO_PREVIEW, NO_VIDEO, PAIRED_SHOWN, UPPER_BOUND_NOTE, clip_conditions,  # noqa: E402
+                          clip_media, condition_order, display_name, outcome_text, paired_lines, reading_notes,
+                          stamp_line)
+from .metrics import BREAKDOWN_COLUMNS, CLIP_RATES, COLUMNS  # noqa: E402
 from .results import atomic_write_bytes  # noqa: E402
 from .sim_real import load_comparisons, sim_real_html  # noqa: E402
 from .truth import CONDITION_KEYS  # noqa: E402

@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from . import stats
-from .leaderboard import CLIP_RATES, LEADERBOARD_SCHEMA, rate, results_from_clip_table
+from .leaderboard import LEADERBOARD_SCHEMA, results_from_clip_table
+from .metrics import CLIP_RATES, rate
 from .results import atomic_write_bytes, atomic_write_json
 
 SCHEMA = "wavebench-sim-vs-real/1"

@@ -13,7 +13,7 @@ import sys
 from pathlib import Path
 
 from .. import report, sim_real
-from ..leaderboard import CLIP_RATES
+from ..metrics import CLIP_RATES
 from ..stats import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED
 
 
