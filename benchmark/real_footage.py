@@ -19,7 +19,8 @@ from pathlib import Path
 import cv2
 
 from benchmark.export.ava import ACTIONS
-from benchmark.suites import CLIP_ID_PATTERN, Suite, SuiteClip, Versions, canonical_hash
+from benchmark.suite_model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions, canonical_hash
+from generator import assets
 from generator.spec_errors import SpecDocument, SpecError, load_yaml
 
 FORMAT = "wavebench-real/1"
@@ -150,8 +151,7 @@ def _sha256(path: Path) -> str:
 
 def ensure_converted(suite: Suite, cache_dir: Path | None = None) -> list[Path]:
     """Decode each real video into a clip folder (once); the folders in suite order."""
-    from benchmark.cache import default_cache_dir
-    root = Path(cache_dir or default_cache_dir()) / "real"
+    root = Path(cache_dir or assets.cache_dir()) / "real"
     folders = []
     for clip in suite.clips:
         folder = root / clip.key(None, suite.versions)

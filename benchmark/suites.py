@@ -23,114 +23,26 @@ the suite hash hashes the clips' ids and keys. Every error names file, line and 
 """
 from __future__ import annotations
 
-import hashlib
 import importlib
 import importlib.metadata
 import itertools
 import json
-import math
 import re
-from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
-from benchmark.results import SAFE_NAME
+from benchmark.suite_model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions, canonical_hash, canonical_json
 from generator import source_version
 from generator.spec_errors import SpecDocument, SpecError, load_yaml
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 SUITES_DIR = REPO_ROOT / "scenes" / "suites"
-CLIP_ID_PATTERN = SAFE_NAME
 SUITE_KEYS = {"name", "description", "preset", "clips", "paper", "definitions"}  # definitions: YAML anchors only
 CLIP_KEYS = {"id", "scene", "overrides", "tags"}
 SWEEP_KEYS = {"scene", "id", "overrides", "tags", "axes"}
 AXIS_KEYS = {"key", "values"}  # no key: each value is a mapping of overrides, merged
 
 Resolver = Callable[..., dict]
-
-
-@dataclass(frozen=True)
-class SuiteClip:
-    """One clip of a suite: a scene file, the overrides applied to it, and its resolved spec."""
-
-    id: str
-    scene: Path
-    overrides: dict
-    spec: dict
-    tags: dict
-    source: str  # "file:line" of the entry that made this clip
-
-    def key(self, preset: str | None, versions: "Versions") -> str:
-        """Content address of the rendered clip: resolved spec + preset + versions."""
-        return canonical_hash({
-            "spec": self.spec, "preset": preset,
-            "generator": versions.generator, "blender": versions.blender,
-        })
-
-
-@dataclass(frozen=True)
-class Versions:
-    generator: str
-    blender: str
-
-
-@dataclass
-class Suite:
-    """A loaded suite: clips in their deterministic order and the hash that names them."""
-
-    name: str
-    path: Path
-    description: str
-    preset: str | None
-    clips: list[SuiteClip]
-    versions: Versions
-    paper: dict = field(default_factory=dict)  # the paper's numbers this suite mirrors
-    kind: str = "synthetic"
-
-    @property
-    def hash(self) -> str:
-        """The suite hash with the suite's own preset."""
-        return self.hash_for(None)
-
-    def hash_for(self, preset: str | None) -> str:
-        """The suite hash when rendered with `preset` (None: the suite's own)."""
-        return suite_hash(self.clips, preset if preset is not None else self.preset, self.versions)
-
-    def clip_keys(self, preset: str | None = None) -> list[str]:
-        effective = preset if preset is not None else self.preset
-        return [clip.key(effective, self.versions) for clip in self.clips]
-
-
-def canonical_json(value: Any) -> str:
-    """JSON with sorted keys and no whitespace; tuples as lists; NaN and infinities refused."""
-    return json.dumps(_plain(value), sort_keys=True, separators=(",", ":"), allow_nan=False)
-
-
-def canonical_hash(value: Any) -> str:
-    return hashlib.sha256(canonical_json(value).encode()).hexdigest()
-
-
-def _plain(value: Any) -> Any:
-    if isinstance(value, dict):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_plain(v) for v in value]
-    if isinstance(value, Path):
-        return str(value)
-    if hasattr(value, "item") and callable(value.item):  # numpy scalars
-        return value.item()
-    if hasattr(value, "tolist") and callable(value.tolist):  # numpy arrays
-        return value.tolist()
-    if isinstance(value, float) and not math.isfinite(value):
-        raise ValueError(f"non-finite number {value!r} in a resolved spec")
-    return value
-
-
-def suite_hash(clips: list[SuiteClip], preset: str | None, versions: Versions) -> str:
-    return canonical_hash({
-        "clips": [[clip.id, clip.key(preset, versions)] for clip in clips],
-        "generator": versions.generator, "blender": versions.blender,
-    })
 
 
 def current_versions() -> Versions:

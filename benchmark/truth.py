@@ -15,20 +15,15 @@ from typing import NamedTuple
 
 import numpy as np
 
+from detector_adapters.signalling import SIGNAL_ACTION, is_signalling
+
 from .results import SAFE_NAME
 
 CONDITION_KEYS = ("altitude_m", "light", "shake", "distractors")
-SIGNAL_ACTION = "wave_both"
 
 
 class ClipError(ValueError):
     """A clip folder that cannot be used: names the folder (and file) at fault."""
-
-
-def is_signalling(person: dict) -> bool:
-    """A person counts as signalling in a frame when waving both arms with some pixel visible."""
-    return (person.get("action") == SIGNAL_ACTION and bool(person.get("gesture_active"))
-            and person.get("box_visible") is not None and person.get("box_upper") is not None)
 
 
 def union(a, b):

@@ -13,9 +13,8 @@ import json
 from pathlib import Path
 from typing import Iterator
 
-from benchmark.truth import is_signalling
-
 from .base import FrameAdapter, frame_paths
+from .signalling import is_signalling
 
 
 def signal_box(person: dict) -> list[float]:
