@@ -23,7 +23,6 @@ the suite hash hashes the clips' ids and keys. Every error names file, line and 
 """
 from __future__ import annotations
 
-import importlib
 import importlib.metadata
 import itertools
 import json
@@ -47,18 +46,7 @@ Resolver = Callable[..., dict]
 
 def current_versions() -> Versions:
     """The generator's and Blender's versions, read without importing bpy."""
-    generator_version = source_version()
-    blender_version = _generator_attribute("BLENDER_VERSION") or importlib.metadata.version("bpy")
-    return Versions(generator=str(generator_version), blender=str(blender_version))
-
-
-def _generator_attribute(name: str) -> str | None:
-    try:
-        api = importlib.import_module("generator.api")
-    except ImportError:
-        return None
-    value = getattr(api, name, None)
-    return value() if callable(value) else value
+    return Versions(generator=str(source_version()), blender=importlib.metadata.version("bpy"))
 
 
 def default_resolver() -> Resolver:

@@ -66,13 +66,8 @@ def resolve_source(args, render: bool = True) -> tuple[list[Path], SuiteInfo]:
             raise ClipError(f"--clips {args.clips}: suite name {name!r} is not letters, digits, '.', '_' or '-'; "
                             f"give one with --name")
         return clips, SuiteInfo(name, hash_of_clips(clips))
-    try:
-        from .. import suites
-    except ModuleNotFoundError as exc:
-        raise ClipError(f"--suite needs benchmark.suites, which is not available ({exc}); use --clips DIR") from None
-    ensure_rendered = getattr(suites, "ensure_rendered", None)
-    if ensure_rendered is None:
-        from ..cache import ensure_rendered
+    from .. import suites
+    from ..cache import ensure_rendered
     suite = suites.load_suite(args.suite)
     if not render:
         return [], SuiteInfo(suite.name, suite.hash)
