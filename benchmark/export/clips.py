@@ -30,9 +30,6 @@ class ExportClip:
         """Per-frame records in frame order."""
         return sorted(self.annotations["frames"], key=lambda frame: frame["index"])
 
-    def frame_file(self, index: int) -> Path:
-        return self.folder / "frames" / f"{index:06d}.png"
-
 
 def read_clip(clip_id: str, folder: Path) -> ExportClip:
     folder = Path(folder)
