@@ -1,5 +1,5 @@
 """The render cache and the local executor, driven by the stand-in renderer
-(test_suites_standin.py); the real Blender renders are in test_executors_real.py."""
+(suites_standin.py); the real Blender renders are in test_executors_real.py."""
 from __future__ import annotations
 
 import json
@@ -11,14 +11,14 @@ import time
 from pathlib import Path
 
 import pytest
-import test_suites_standin as standin
+import suites_standin as standin
 
 from benchmark.cache import RenderError, ensure_rendered, render_suite
 from benchmark.executors import RenderJob, _ray_render, _tar_folder, install_archive
 from benchmark.suites import Versions, load_suite
 
 VERSIONS = Versions(generator="0.1.0", blender="5.0.1")
-STANDIN = "test_suites_standin:render_scene"
+STANDIN = "suites_standin:render_scene"
 
 
 @pytest.fixture
@@ -144,11 +144,11 @@ def test_a_ray_task_off_the_shared_disk_sends_its_clip_back_as_an_archive(suite_
 DRIVER = """\
 import sys
 sys.path.insert(0, {tests!r})
-import test_suites_standin as standin
+import suites_standin as standin
 from benchmark.cache import render_suite
 from benchmark.suites import Versions, load_suite
 suite = load_suite({suite!r}, resolve=standin.resolve_scene, versions=Versions("0.1.0", "5.0.1"))
-render_suite(suite, workers=2, cache_dir={cache!r}, progress=False, renderer="test_suites_standin:render_scene")
+render_suite(suite, workers=2, cache_dir={cache!r}, progress=False, renderer="suites_standin:render_scene")
 """
 
 

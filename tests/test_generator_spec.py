@@ -204,4 +204,24 @@ def test_resolved_spec_names_the_generator_source_that_renders_it():
     spec = resolve_scene(REPO / "scenes" / "demo.yaml")
     assert spec["generator_version"] == source_version()
     release, digest = source_version().split("+src.")
-    assert release == __version__ and len(digest) == 12 and int(digest, 16) >= 0
+    assert release == __version__ and len(digest) == 12 and set(digest) <= set("0123456789abcdef")
+
+
+def copied_generator_version(root: Path) -> str:
+    """source_version() of a copy of generator/ at root (its digest covers that copy's source)."""
+    import importlib.util
+    spec = importlib.util.spec_from_file_location("generator_copy", root / "__init__.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module.source_version()
+
+
+def test_the_source_digest_changes_with_the_generator_source_and_only_then(tmp_path):
+    import shutil
+    from generator import source_version
+    copy = tmp_path / "generator"
+    shutil.copytree(REPO / "generator", copy, ignore=shutil.ignore_patterns("__pycache__"))
+    assert copied_generator_version(copy) == source_version()  # the same source, the same digest
+    with open(copy / "spec.py", "a") as handle:
+        handle.write("\n# one more line\n")
+    assert copied_generator_version(copy) != source_version()

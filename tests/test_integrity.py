@@ -15,7 +15,7 @@ import time
 from pathlib import Path
 
 import pytest
-import test_suites_standin as standin
+import suites_standin as standin
 
 from benchmark.cache import render_suite
 from benchmark.cli import main as wavebench
@@ -184,7 +184,7 @@ def test_a_damaged_cached_clip_is_named_and_rendered_again(tmp_path, how, says, 
     (tmp_path / "two.yaml").write_text("name: two\nclips:\n  - {id: a, scene: tiny.yaml, overrides: {brightness: 10}}\n"
                                        "  - {id: b, scene: tiny.yaml, overrides: {brightness: 20}}\n")
     suite = load_suite(tmp_path / "two.yaml", resolve=standin.resolve_scene, versions=Versions("0", "0"))
-    render = dict(workers=1, cache_dir=tmp_path / "cache", progress=False, renderer="test_suites_standin:render_scene")
+    render = dict(workers=1, cache_dir=tmp_path / "cache", progress=False, renderer="suites_standin:render_scene")
     first = render_suite(suite, **render)
     damage(first.folders[1], how)
     again = render_suite(suite, **render)

@@ -4,7 +4,7 @@ from __future__ import annotations
 import textwrap
 
 import pytest
-import test_suites_standin as standin
+import suites_standin as standin
 
 from benchmark.suites import Versions, load_suite
 from generator.spec_errors import SpecError
