@@ -19,7 +19,7 @@ from pathlib import Path
 import cv2
 
 from benchmark.export.ava import ACTIONS
-from benchmark.suite_model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions, canonical_hash
+from benchmark.suite_model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions
 from generator import assets
 from generator.spec_errors import SpecDocument, SpecError, load_yaml
 
