@@ -18,7 +18,7 @@ import time
 from pathlib import Path
 
 import pytest
-import test_suites_standin as standin
+import suites_standin as standin
 
 from benchmark.cache import render_suite
 from benchmark.cli import main as wavebench
@@ -196,7 +196,7 @@ def test_a_relative_cache_dir_is_recorded_as_an_absolute_folder(tmp_path, monkey
     suite_file = write(tmp_path / "scenes" / "suite.yaml", "name: one\nclips:\n  - {id: a, scene: tiny.yaml}\n")
     suite = load_suite(suite_file, resolve=standin.resolve_scene, versions=Versions("0.1.0", "5.0.1"))
     monkeypatch.chdir(tmp_path)
-    report = render_suite(suite, cache_dir=Path("cache"), progress=False, renderer="test_suites_standin:render_scene")
+    report = render_suite(suite, cache_dir=Path("cache"), progress=False, renderer="suites_standin:render_scene")
     manifest = json.loads(next((tmp_path / "cache" / "suites" / "one").glob("*.json")).read_text())
     assert report.folders[0].is_absolute() and Path(manifest["clips"][0]["folder"]).is_absolute()
     assert (Path(manifest["clips"][0]["folder"]) / "COMPLETE").is_file()
