@@ -247,3 +247,27 @@ def test_the_suite_loader_refuses_path_like_clip_ids_with_file_line_and_key(tmp_
     suite = write(tmp_path / "suite.yaml", "name: s\nclips:\n" + entry)
     assert wavebench(["render-suite", str(suite), "--list"]) == 2
     assert f"{suite}:{line}: key '{key}'" in one_error_line(capsys)
+
+
+@pytest.mark.parametrize("content,words", [
+    ("latin-1", "not UTF-8 text (byte"),
+    ("binary", "not UTF-8 text (byte"),
+    ("folder", "is a folder; give its leaderboard.json"),
+    ("nan", "NaN is not a number a leaderboard holds"),
+    ("not a board", "key 'rows': not a leaderboard.json"),
+])
+def test_regress_refuses_a_hostile_baseline_in_one_line(tmp_path, capsys, content, words):
+    baseline = tmp_path / "leaderboard.json"
+    if content == "folder":
+        baseline.mkdir()
+    else:
+        write(baseline, {"latin-1": '{"rows": [], "suite": "caf\xe9"}'.encode("latin-1"),
+                         "binary": b"\x89PNG\r\n\x1a\n\x00\xff\xfe",
+                         "nan": '{"rows": [{"adapter": "null", "dr": NaN}]}',
+                         "not a board": "[1, 2]"}[content])
+    clips = tmp_path / "clips"
+    write_clip(clips, "wave-a", [Figure(1, "wave_both", 80, 100)])
+    status = wavebench(["regress", "--clips", str(clips), "--baseline", str(baseline), "--no-run",
+                        "--results", str(tmp_path / "results")])
+    line = one_error_line(capsys)
+    assert status == 2 and line.startswith(f"wavebench regress: {baseline}") and words in line

@@ -30,13 +30,28 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="also fail when ms/frame grows by more than this fraction (e.g. 0.5)")
 
 
+def _refuse_constant(name: str):
+    raise ValueError(f"{name} is not a number a leaderboard holds")
+
+
 def _load_baseline(path: Path) -> dict:
     try:
-        board = json.loads(path.read_text())
+        data = path.read_bytes()
     except FileNotFoundError:
         raise ClipError(f"{path}: baseline not found") from None
+    except IsADirectoryError:
+        raise ClipError(f"{path}: is a folder; give its leaderboard.json") from None
+    except OSError as exc:
+        raise ClipError(f"{path}: cannot read: {exc.strerror}") from None
+    try:
+        board = json.loads(data.decode("utf-8"), parse_constant=_refuse_constant)
+    except UnicodeDecodeError as exc:
+        line = data[:exc.start].count(b"\n") + 1
+        raise ClipError(f"{path}:{line}: not UTF-8 text (byte {exc.start}); not a leaderboard.json") from None
     except json.JSONDecodeError as exc:
         raise ClipError(f"{path}:{exc.lineno}: not valid JSON ({exc.msg})") from None
+    except (ValueError, RecursionError) as exc:
+        raise ClipError(f"{path}: not a leaderboard.json ({exc})") from None
     if not isinstance(board, dict) or not isinstance(board.get("rows"), list):
         raise ClipError(f"{path}: key 'rows': not a leaderboard.json")
     return board
