@@ -36,7 +36,8 @@ def load_suite_results(folder: Path) -> tuple[dict, list[dict]]:
     board = json.loads(path.read_text())
     if not board.get("clip_table"):
         raise CompareError(f"{path}: no per-clip table (written before {LEADERBOARD_SCHEMA}); "
-                           f"rebuild it with `wavebench leaderboard`")
+                           f"score the suite again (`wavebench run --suite {board.get('suite', '<suite>')} "
+                           f"--results {Path(folder).parent} --adapters ...`)")
     return board, results_from_clip_table(board)
 
 
