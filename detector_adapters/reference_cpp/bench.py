@@ -1,6 +1,7 @@
-"""Speed of the reference detector per stage, one thread, on fixed synthetic clips.
+"""Speed of the reference detector per stage, and against the authors' library, one thread.
 
-    .venv/bin/python -m detector_adapters.reference_cpp.bench [--seconds S] [--reference-path]
+    .venv/bin/python -m detector_adapters.reference_cpp.bench [--seconds S] [--repeats R]
+                     [--reference-path] [--no-stages] [--video FILE ...]
 
 Makes four clips (160x120 @ 25 fps, 640x360, 640x480 and 960x540 @ 30: a waving figure of
 50 %, 30 %, 30 % and 15 % of the frame height under a drifting, shaking camera, seed 0), runs
@@ -8,16 +9,26 @@ Makes four clips (160x120 @ 25 fps, 640x360, 640x480 and 960x540 @ 30: a waving 
 mean and p95 milliseconds per frame for every stage, twice: by the wall clock (what the
 paper reports; inflated when other jobs share the cores) and by the thread's CPU time
 (`--clock cpu`; the work itself). Frame 0 (nothing to match yet) and skipped frames are
-left out; PNG decoding is not part of any stage.
+left out; decoding is not part of any stage.
+
+Then, at 640x480 and 160x120 (the sizes the authors' library was timed at, LIBRARY_MS),
+it runs our presets on the same clip in turn, `--repeats` rounds interleaved, and prints
+each one's median over the rounds of its CPU ms/frame (stage `total`), the library's figure
+divided by it, and its ratio to the `paper` preset. `--video` adds real clips (any size;
+the library's figure is shown only at those two sizes). The machine's load is printed
+before and after: CPU time does not count waiting, but shared caches still slow the work.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import statistics
 import subprocess
 import tempfile
 from pathlib import Path
 
+import cv2
 import numpy as np
 
 from detector_adapters.reference_cpp.synthetic import ClipSpec, write_frames
@@ -30,48 +41,116 @@ SETUPS = (  # (width, height, fps, figure scale, preset): the sources of the pap
     (640, 480, 30.0, 0.3, "uav"),
     (960, 540, 30.0, 0.15, "arg"),
 )
+# The authors' library, one thread, processing time per frame without decoding, measured on
+# this project's machine (../shared/real/README.md): (ms/frame, its feature count).
+LIBRARY_MS = {(640, 480): (6.14, 500), (160, 120): (1.66, 100)}
+TARGET_SPEEDUP = 3.0  # issue 10: ours >= 3x faster than the library at the same size
+# Our presets timed against the library: at 640x480 with its 500 features (original's own
+# config is kth.ini's 100), at 160x120 as each preset ships (kth and original: 100).
+COMPARED = {
+    (640, 480): (("wavebench", ()), ("paper", ()), ("original", ("--set", "max_features=500"))),
+    (160, 120): (("kth", ()), ("wavebench", ()), ("paper", ()), ("original", ())),
+}
 
 
-def stage_times(binary: Path, frames: Path, fps: float, preset: str, reference: bool, clock: str) -> dict:
-    argv = [str(binary), "--frames", str(frames), "--fps", repr(fps), "--preset", preset, "--threads", "1",
-            "--clock", clock]
+def run_detector(binary: Path, source: list[str], preset: str, extra=(), reference=False, clock="cpu") -> list[dict]:
+    """The processed frames' records (frame 0 and skipped frames left out)."""
+    argv = [str(binary), *source, "--preset", preset, *extra, "--threads", "1", "--clock", clock]
     if reference:
         argv.append("--reference-path")
     done = subprocess.run(argv, capture_output=True, text=True, check=True)
-    times = {stage: [] for stage in STAGES}
-    periodic_frames = 0
-    for line in done.stdout.splitlines():
-        record = json.loads(line)
-        if record["frame"] == 0 or "skipped" in record:
-            continue
-        for stage in STAGES:
-            times[stage].append(record["timings_ms"][stage])
-        periodic_frames += any(t["periodic"] and t["stationary"] for t in record["tracks"])
-    return {"times": times, "periodic_frames": periodic_frames}
+    records = (json.loads(line) for line in done.stdout.splitlines())
+    return [r for r in records if r["frame"] != 0 and "skipped" not in r]
+
+
+def stage_times(records: list[dict]) -> dict[str, np.ndarray]:
+    return {stage: np.array([r["timings_ms"][stage] for r in records]) for stage in STAGES}
+
+
+def print_stage_table(binary: Path, frames: Path, fps: float, preset: str, reference: bool) -> None:
+    source = ["--frames", str(frames), "--fps", repr(fps)]
+    wall_records = run_detector(binary, source, preset, reference=reference, clock="wall")
+    wall, cpu = stage_times(wall_records), stage_times(run_detector(binary, source, preset, reference=reference))
+    periodic = sum(any(t["periodic"] and t["stationary"] for t in r["tracks"]) for r in wall_records)
+    print(f"  preset {preset}, {len(wall_records)} frames timed, {periodic} frames with a stationary periodic track")
+    print(f"  {'stage':<14}{'wall mean':>10}{'wall p95':>10}{'cpu mean':>10}{'cpu p95':>10}   (ms/frame)")
+    for stage in STAGES:
+        w, c = wall[stage], cpu[stage]
+        print(f"  {stage:<14}{w.mean():>10.3f}{np.percentile(w, 95):>10.3f}{c.mean():>10.3f}{np.percentile(c, 95):>10.3f}")
+
+
+def max_features(binary: Path, preset: str, extra) -> int:
+    dump = subprocess.run([str(binary), "--dump-config", "--preset", preset, *extra],
+                          capture_output=True, text=True, check=True).stdout
+    return int(next(line.split("=")[1] for line in dump.splitlines() if line.startswith("max_features")))
+
+
+def interleaved_medians(binary: Path, source: list[str], presets, repeats: int, reference: bool) -> dict[str, float]:
+    """Per preset: the median over `repeats` interleaved rounds of its mean CPU ms/frame."""
+    means = {name: [] for name, _ in presets}
+    for _ in range(repeats):
+        for name, extra in presets:
+            means[name].append(stage_times(run_detector(binary, source, name, extra, reference))["total"].mean())
+    return {name: statistics.median(values) for name, values in means.items()}
+
+
+def print_comparison(binary: Path, label: str, source: list[str], size: tuple[int, int], repeats: int,
+                     reference: bool) -> None:
+    presets = COMPARED.get(size, COMPARED[(640, 480)])
+    medians = interleaved_medians(binary, source, presets, repeats, reference)
+    library = LIBRARY_MS.get(size)
+    heading = f"library {library[0]:.2f} ms/frame with {library[1]} features" if library else "no library figure"
+    print(f"\n{label} ({size[0]}x{size[1]}): {heading}; median of {repeats} interleaved runs, CPU time")
+    print(f"  {'preset':<12}{'features':>9}{'ms/frame':>10}{'library/ours':>14}{'ours/paper':>12}")
+    for name, extra in presets:
+        speedup = f"{library[0] / medians[name]:.2f}x" if library else "-"
+        print(f"  {name:<12}{max_features(binary, name, extra):>9}{medians[name]:>10.3f}{speedup:>14}"
+              f"{medians[name] / medians['paper']:>12.2f}")
+    if library:
+        print(f"  target: <= {library[0] / TARGET_SPEEDUP:.2f} ms/frame ({TARGET_SPEEDUP:g}x faster than the library)")
+
+
+def video_size(path: Path) -> tuple[int, int]:
+    capture = cv2.VideoCapture(str(path))
+    size = int(capture.get(cv2.CAP_PROP_FRAME_WIDTH)), int(capture.get(cv2.CAP_PROP_FRAME_HEIGHT))
+    capture.release()
+    return size
+
+
+def load() -> str:
+    with open("/proc/loadavg") as f:
+        return f"load average {' '.join(f.read().split()[:3])} on {os.cpu_count()} cores"
 
 
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=5.0, help="clip length (default 5)")
+    parser.add_argument("--repeats", type=int, default=3, help="interleaved rounds per preset (default 3)")
     parser.add_argument("--reference-path", action="store_true",
                         help="time the straightforward reference implementations instead")
+    parser.add_argument("--no-stages", action="store_true", help="skip the per-stage tables")
+    parser.add_argument("--video", type=Path, action="append", default=[], help="a real clip to compare on too")
     args = parser.parse_args(argv)
     binary = build()
     print(f"wavebench-refdet: {binary} (--threads 1{', --reference-path' if args.reference_path else ''})")
+    print(f"before: {load()}")
     with tempfile.TemporaryDirectory(prefix="wavebench-bench-cpp-") as tmp:
         for width, height, fps, scale, preset in SETUPS:
+            compared = (width, height) in COMPARED
+            if args.no_stages and not compared:
+                continue
             spec = ClipSpec(width=width, height=height, fps=fps, seconds=args.seconds, figure_scale=scale, seed=0)
             frames = write_frames(spec, Path(tmp) / f"{width}x{height}")
-            wall = stage_times(binary, frames, fps, preset, args.reference_path, "wall")
-            cpu = stage_times(binary, frames, fps, preset, args.reference_path, "cpu")
-            n = len(wall["times"]["total"])
-            print(f"\n{width}x{height} @ {fps:g} fps, preset {preset}, {n} frames timed, "
-                  f"{wall['periodic_frames']} frames with a stationary periodic track")
-            print(f"  {'stage':<14}{'wall mean':>10}{'wall p95':>10}{'cpu mean':>10}{'cpu p95':>10}   (ms/frame)")
-            for stage in STAGES:
-                w, c = np.array(wall["times"][stage]), np.array(cpu["times"][stage])
-                print(f"  {stage:<14}{w.mean():>10.3f}{np.percentile(w, 95):>10.3f}"
-                      f"{c.mean():>10.3f}{np.percentile(c, 95):>10.3f}")
+            if not args.no_stages:
+                print(f"\n{width}x{height} @ {fps:g} fps, synthetic")
+                print_stage_table(binary, frames, fps, preset, args.reference_path)
+            if compared:
+                print_comparison(binary, "synthetic", ["--frames", str(frames), "--fps", repr(fps)],
+                                 (width, height), args.repeats, args.reference_path)
+    for video in args.video:
+        print_comparison(binary, video.name, ["--video", str(video)], video_size(video), args.repeats,
+                         args.reference_path)
+    print(f"\nafter: {load()}")
     return 0
 
 
