@@ -1,5 +1,5 @@
 # Table IV analogue, mini: 6 of the 22 trials (1, 2, 4, 10, 14, 18: every condition, altitude
-# and distractor kind), each a still leg and a waving leg (24 s at 640x480, 15 fps): the
+# and distractor kind), each a still leg and a waving leg (24 s at 640x480, 30 fps): the
 # same clips as in uav-trials, so they share its cache entries.
 # Generated from Table IV of the paper (one clip per trial row): condition C1-C4 (location,
 # time of day, sky), altitude, subject (1 or 0) and distractors ((w) walking, (r) running).
@@ -7,7 +7,7 @@
 # subject stands still during the first leg A->B and waves both arms from the start of the
 # return leg (t = 12 s). Tags keep the paper's number of tries and outcome.
 name: uav-trials-mini
-description: "Table IV analogue, mini: 6 of the 22 trials (1, 2, 4, 10, 14, 18: every condition, altitude and distractor kind), still leg then waving leg, no retry leg (24 s, 15 fps)"
+description: "Table IV analogue, mini: 6 of the 22 trials (1, 2, 4, 10, 14, 18: every condition, altitude and distractor kind), still leg then waving leg, no retry leg (24 s, 30 fps)"
 preset: final
 paper: {table: IV, trials: 22, success_rate: 0.818, false_positive_trials: 0}
 clips:

@@ -1,5 +1,5 @@
 # Table IV analogue at the paper's size: the 22 field trials, each a still leg and a waving
-# leg (10 m legs at 1.25 m/s with 1.5 s hovers, 24 s at 640x480, 15 fps). The paper allowed
+# leg (10 m legs at 1.25 m/s with 1.5 s hovers, 24 s at 640x480, 30 fps). The paper allowed
 # retries (5 of its successes took one more traversal); a retry leg would make each clip 36 s
 # and the suite ~2 h of rendering on two cores, so success here means found in the first
 # waving leg: stricter than the paper's. uav-trials-mini is 6 of these clips, unchanged, so
@@ -9,10 +9,12 @@
 # Script (Sec. IV-B): distractors act the whole time, on paths outside the subject's part of
 # the marked workspace (at least 4 m from the subject: layout.min_separation_m in the bases);
 # the subject stands still during the first leg A->B and waves both arms from the start of
-# the return leg (t = 12 s). 15 fps (the paper's camera ran at 30) halves the render cost;
-# the detectors' window is still 4 s. Tags keep the paper's number of tries and outcome.
+# the return leg (t = 12 s). 30 fps as the paper's UAV stream (Table I): the detectors'
+# 4 s window holds 120 samples (at 15 fps it held 60, and the waver's periodicity test lost
+# power: on the demo waver 14 correct frames at 15 fps against 64 at 30).
+# Tags keep the paper's number of tries and outcome.
 name: uav-trials
-description: "Table IV analogue at the paper's size: the 22 field trials, each a still leg and a waving leg, no retry leg (10 m legs at 1.25 m/s, 24 s at 640x480, 15 fps)"
+description: "Table IV analogue at the paper's size: the 22 field trials, each a still leg and a waving leg, no retry leg (10 m legs at 1.25 m/s, 24 s at 640x480, 30 fps)"
 preset: final
 paper: {table: IV, trials: 22, success_rate: 0.818, false_positive_trials: 0}
 clips:

@@ -11,7 +11,7 @@
 # Suites set the altitude, the duration and the actors (subject and distractors).
 seed: 101
 duration: 36.0
-camera: {fps: 15, gimbal_pitch_deg: -55}
+camera: {fps: 30, gimbal_pitch_deg: -55}
 flight: {mode: legs, a: [-5.0, -7.0], b: [5.0, -7.0], altitude_m: 12.0, heading_deg: 90,
          speed_mps: 1.25, accel_mps2: 0.5, hover_s: 1.5}
 layout: {min_separation_m: 4.0}
