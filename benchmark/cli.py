@@ -10,6 +10,7 @@ import argparse
 import importlib
 import sys
 
+from benchmark.results import OutputFolderError, describe_os_error
 from generator.api import RenderError
 from generator.spec_errors import SpecError
 
@@ -47,8 +48,13 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args()
     try:
         return int(modules[args.command].run(args) or 0)
-    except SpecError as exc:
+    except (SpecError, OutputFolderError) as exc:
         print(f"wavebench {args.command}: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        if exc.filename is None:
+            raise
+        print(f"wavebench {args.command}: {describe_os_error(exc)}", file=sys.stderr)
         return 2
     except RenderError as exc:
         print(f"wavebench {args.command}: {exc}", file=sys.stderr)

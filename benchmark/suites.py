@@ -26,6 +26,7 @@ from __future__ import annotations
 import importlib.metadata
 import itertools
 import json
+import os
 import re
 from pathlib import Path
 from typing import Any, Callable
@@ -40,6 +41,9 @@ SUITE_KEYS = {"name", "description", "preset", "clips", "paper", "definitions"} 
 CLIP_KEYS = {"id", "scene", "overrides", "tags"}
 SWEEP_KEYS = {"scene", "id", "overrides", "tags", "axes"}
 AXIS_KEYS = {"key", "values"}  # no key: each value is a mapping of overrides, merged
+
+SCENE_PATH_VARIABLE = "WAVEBENCH_SCENE_PATH"  # more folders a suite may take scenes from (os.pathsep-separated)
+SCENE_SUFFIXES = {".yaml", ".yml"}
 
 Resolver = Callable[..., dict]
 
@@ -255,9 +259,23 @@ def _scene_path(doc: SpecDocument, where: tuple, base: Path) -> Path:
     if not isinstance(value, str) or not value:
         raise doc.error(where, "must be the path of a scene YAML, relative to the suite file")
     path = (base / value).resolve()
+    if path.suffix not in SCENE_SUFFIXES:
+        raise doc.error(where, f"a scene file must end in .yaml or .yml: {value}")
+    roots = scene_roots(base)
+    if not any(path.is_relative_to(root) for root in roots):
+        raise doc.error(where, f"scene file {path} is outside the folders a suite may read "
+                               f"({', '.join(map(str, roots))}); add its folder to {SCENE_PATH_VARIABLE} to allow it")
     if not path.is_file():
         raise doc.error(where, f"scene file not found: {value} (looked at {path})")
     return path
+
+
+def scene_roots(suite_folder: Path) -> list[Path]:
+    """The folders a suite's scene paths may resolve into (after symlinks): the project, the
+    folder above the suite file's own (scenes/ for scenes/suites/x.yaml, the project's own
+    layout) and those listed in WAVEBENCH_SCENE_PATH."""
+    listed = [Path(entry).resolve() for entry in os.environ.get(SCENE_PATH_VARIABLE, "").split(os.pathsep) if entry]
+    return list(dict.fromkeys([REPO_ROOT, suite_folder.resolve().parent, *listed]))
 
 
 def doc_value(doc: SpecDocument, where: tuple) -> Any:

@@ -249,6 +249,70 @@ def test_the_suite_loader_refuses_path_like_clip_ids_with_file_line_and_key(tmp_
     assert f"{suite}:{line}: key '{key}'" in one_error_line(capsys)
 
 
+def unwritable_folder() -> Path:
+    """A folder that no one may create, root included (sysfs refuses mkdir); the tests run as root."""
+    folder = Path("/sys/wavebench-cannot-write-here")
+    try:
+        folder.mkdir()
+    except OSError:
+        return folder
+    folder.rmdir()
+    pytest.skip("this machine lets /sys take new folders: no folder here refuses writes to root")
+
+
+def output_commands(tmp_path: Path, target: Path) -> dict[str, list[str]]:
+    scene = write(tmp_path / "scene.yaml", TINY)
+    clips = tmp_path / "clips"
+    write_clip(clips, "wave", [Figure(1, "wave_both", 80, 90)], num_frames=2, fps=15.0)
+    return {"render --out": ["render", str(scene), "--out", str(target / "clip")],
+            "run --results": ["run", "--clips", str(clips), "--adapters", "null", "--results", str(target)],
+            "render-suite --cache-dir": ["render-suite", "ci-smoke", "--cache-dir", str(target)],
+            "demo --results": ["demo", "--results", str(target)]}
+
+
+@pytest.mark.parametrize("command", ["render --out", "run --results", "render-suite --cache-dir", "demo --results"])
+@pytest.mark.parametrize("where", ["parent is a file", "read-only"])
+def test_an_output_folder_that_cannot_be_written_is_refused_in_one_line_before_any_work(
+        tmp_path, capsys, monkeypatch, command, where):
+    monkeypatch.setattr(api, "run_worker", refuse_to_render)
+    target = write(tmp_path / "a-file", "x") / "out" if where == "parent is a file" else unwritable_folder()
+    argv = output_commands(tmp_path, target)[command]
+    capsys.readouterr()
+    assert wavebench(argv) == 2
+    line = one_error_line(capsys)
+    assert any(reason in line for reason in ("a file stands where a folder is needed", "not permitted",
+                                             "Permission denied", "Read-only file system"))
+    assert not target.exists()
+    if where == "parent is a file":
+        assert (tmp_path / "a-file").read_text() == "x"
+
+
+@pytest.mark.parametrize("scene", ["/etc/shadow", "/etc/passwd", "../../outside/secret.yaml", "link.yaml"])
+def test_a_suite_cannot_read_a_file_outside_the_project_and_its_folder(tmp_path, capsys, scene):
+    secret = write(tmp_path / "outside" / "secret.yaml", "do_not_print_me: 1\n")
+    suites = tmp_path / "project" / "suites"
+    suites.mkdir(parents=True)
+    (suites / "link.yaml").symlink_to(secret)
+    suite = write(suites / "suite.yaml", f"name: s\nclips:\n  - {{id: a, scene: {scene}}}\n")
+    assert wavebench(["render-suite", str(suite), "--list"]) == 2
+    line = one_error_line(capsys)
+    assert f"{suite}:3: key 'clips[0].scene'" in line
+    assert "do_not_print_me" not in line and "root:" not in line
+    assert "must end in .yaml" in line or "WAVEBENCH_SCENE_PATH" in line
+
+
+def test_a_folder_named_in_the_scene_path_variable_may_hold_a_suites_scenes(tmp_path, capsys, monkeypatch):
+    write(tmp_path / "shared" / "scene.yaml", TINY)
+    write(tmp_path / "project" / "scene.yaml", TINY)
+    suite = write(tmp_path / "project" / "suites" / "suite.yaml",
+                  "name: s\nclips:\n  - {id: a, scene: ../../shared/scene.yaml}\n  - {id: b, scene: ../scene.yaml}\n")
+    assert wavebench(["render-suite", str(suite), "--list"]) == 2
+    capsys.readouterr()
+    monkeypatch.setenv("WAVEBENCH_SCENE_PATH", str(tmp_path / "shared"))
+    assert wavebench(["render-suite", str(suite), "--list"]) == 0
+    assert "a" in capsys.readouterr().out
+
+
 @pytest.mark.parametrize("content,words", [
     ("latin-1", "not UTF-8 text (byte"),
     ("binary", "not UTF-8 text (byte"),

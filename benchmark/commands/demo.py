@@ -14,6 +14,7 @@ from detector_adapters.registry import AdapterError, Registry
 from .. import suites
 from ..cache import ensure_rendered
 from ..harness import SuiteInfo, describe_failures
+from ..results import writable_folder
 from ..truth import ClipError, load_clip
 from .run import DEFAULT_RESULTS, score_and_publish
 
@@ -43,6 +44,7 @@ def shipped_adapters(registry: Registry) -> list:
 
 
 def run(args) -> int:
+    writable_folder(args.results, "--results")
     try:
         clips, suite = demo_clips()
         for clip in clips:

@@ -30,7 +30,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from benchmark.cache import RenderError, clips_dir, render_suite
+    from benchmark.cache import RenderError, cache_root, clips_dir, render_suite
+    from benchmark.results import writable_folder
     from benchmark.suites import load_suite
 
     suite = load_suite(args.suite)
@@ -47,6 +48,8 @@ def run(args: argparse.Namespace) -> int:
             print(f"wavebench render-suite: unknown export format {unknown[0]!r} "
                   f"(known: {', '.join(EXPORTERS)})", file=sys.stderr)
             return 2
+        writable_folder(args.export_dir or Path("out") / suite.name, "--export-dir")
+    writable_folder(cache_root(args.cache_dir), "--cache-dir")
     try:
         report = render_suite(suite, executor=args.executor, workers=args.workers, preset=args.preset,
                               cache_dir=args.cache_dir, ray_address=args.ray_address,

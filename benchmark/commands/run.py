@@ -9,7 +9,7 @@ from detector_adapters.registry import AdapterError, Registry, valid_timeout
 
 from ..harness import SuiteInfo, describe_failures, hash_of_clips, run_adapters
 from ..publish import DEFAULT_MAX_PREVIEWS, publish
-from ..results import SAFE_NAME
+from ..results import SAFE_NAME, writable_folder
 from ..truth import ClipError, find_clips, load_clip
 
 DEFAULT_RESULTS = Path("results")
@@ -109,6 +109,7 @@ def check_timeout(args) -> None:
 def run(args) -> int:
     try:
         check_timeout(args)
+        writable_folder(args.results, "--results")
         clips, suite = resolve_source(args)
         adapters = adapters_from(args)
         print(f"wavebench run: suite {suite.name} ({suite.hash}), {len(clips)} clips, "
