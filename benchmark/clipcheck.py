@@ -14,10 +14,14 @@ against them (benchmark/sandbox.py), so a clip changed during a run is never sco
 """
 from __future__ import annotations
 
+import gc
 import hashlib
-import json
 import os
+from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
+
+import orjson
 
 from .results import atomic_write_json
 
@@ -27,8 +31,15 @@ ANNOTATIONS = "annotations.json"
 
 
 def sha256_file(path: Path) -> str:
-    with open(path, "rb") as handle:
-        return hashlib.file_digest(handle, "sha256").hexdigest()
+    """Plain os.open/os.read: a suite's many small frame files make per-file overhead count."""
+    digest = hashlib.sha256()
+    fd = os.open(path, os.O_RDONLY)
+    try:
+        while chunk := os.read(fd, 1 << 20):
+            digest.update(chunk)
+    finally:
+        os.close(fd)
+    return digest.hexdigest()
 
 
 def frame_name(index: int) -> str:
@@ -39,25 +50,55 @@ def sums_path(folder: Path) -> Path:
     return folder.with_name(folder.name + SUMS_SUFFIX)
 
 
-def _read_json(path: Path, what: str):
-    """(data, None) or (None, why it cannot be read)."""
+def _read_bytes(path: Path, what: str) -> tuple[bytes | None, str | None]:
+    """(content, None) or (None, why it cannot be read)."""
     try:
-        return json.loads(path.read_bytes()), None
+        return path.read_bytes(), None
     except FileNotFoundError:
         return None, f"{what} is missing"
-    except (OSError, UnicodeDecodeError) as exc:
+    except OSError as exc:
         return None, f"{what} cannot be read ({exc})"
-    except json.JSONDecodeError as exc:
+
+
+@contextmanager
+def paused_gc():
+    """Python's cycle collector off while cycle-free objects are made by the million (parsed
+    JSON, per-frame truth): each collection would walk every object alive, and on a suite's
+    annotations that cost 15x the parse itself."""
+    was_enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if was_enabled:
+            gc.enable()
+
+
+def _parse_json(data: bytes, what: str):
+    """(value, None) or (None, why not). Strict JSON (no NaN), as the clip format is written;
+    orjson because a suite's annotations are tens of MB that every run parses."""
+    try:
+        with paused_gc():
+            return orjson.loads(data), None
+    except orjson.JSONDecodeError as exc:
         return None, f"{what} is not valid JSON (line {exc.lineno}: {exc.msg}; truncated?)"
 
 
-def _annotations_problem(folder: Path, complete: dict) -> tuple[int | None, str | None]:
-    """(num_frames, None) when annotations.json is whole, else (None, why)."""
-    path = folder / ANNOTATIONS
+def _read_json(path: Path, what: str):
+    """(data, None) or (None, why it cannot be read)."""
+    data, why = _read_bytes(path, what)
+    return (None, why) if why else _parse_json(data, what)
+
+
+def _annotations_problem(folder: Path, complete: dict) -> tuple[dict | None, str | None]:
+    """(the parsed annotations, None) when annotations.json is whole, else (None, why)."""
+    data, why = _read_bytes(folder / ANNOTATIONS, ANNOTATIONS)
+    if why:
+        return None, why
     expected = complete.get("annotations_sha256")
-    if expected and path.is_file() and sha256_file(path) != expected:
+    if expected and hashlib.sha256(data).hexdigest() != expected:
         return None, f"{ANNOTATIONS} does not match the sha256 in COMPLETE (changed or truncated)"
-    annotations, why = _read_json(path, ANNOTATIONS)
+    annotations, why = _parse_json(data, ANNOTATIONS)
     if why:
         return None, why
     num_frames = annotations.get("num_frames") if isinstance(annotations, dict) else None
@@ -65,7 +106,7 @@ def _annotations_problem(folder: Path, complete: dict) -> tuple[int | None, str 
         return None, f"{ANNOTATIONS}: key 'num_frames' is not a positive integer"
     if complete.get("frames") not in (None, num_frames):
         return None, f"COMPLETE says {complete['frames']} frames, {ANNOTATIONS} says {num_frames}"
-    return num_frames, None
+    return annotations, None
 
 
 def _frames_problem(folder: Path, num_frames: int) -> str | None:
@@ -83,13 +124,19 @@ def _frames_problem(folder: Path, num_frames: int) -> str | None:
 
 def structure_problem(folder: Path) -> str | None:
     """Why the folder is not a whole clip (without checksums), or None."""
+    return _checked_structure(folder)[1]
+
+
+def _checked_structure(folder: Path) -> tuple[dict | None, str | None]:
+    """(the parsed annotations, None) for a whole clip, else (None, why not)."""
     complete, why = _read_json(folder / "COMPLETE", "COMPLETE")
     if why:
-        return why
+        return None, why
     if not isinstance(complete, dict):
-        return "COMPLETE is not a JSON object"
-    num_frames, why = _annotations_problem(folder, complete)
-    return why or _frames_problem(folder, num_frames)
+        return None, "COMPLETE is not a JSON object"
+    annotations, why = _annotations_problem(folder, complete)
+    why = why or _frames_problem(folder, annotations["num_frames"])
+    return (None, why) if why else (annotations, None)
 
 
 def compute_sums(folder: Path) -> dict[str, str]:
@@ -120,11 +167,26 @@ def sums_problem(expected: dict[str, str], actual: dict[str, str]) -> str | None
 
 def clip_problem(folder: Path) -> str | None:
     """Why a clip folder cannot be reused or scored as it is, or None (docstring above)."""
-    why = structure_problem(folder)
+    return checked_clip(folder).problem
+
+
+@dataclass(frozen=True)
+class CheckedClip:
+    """What checking a folder found: its problem, or its parsed annotations and its sums
+    (the recorded ones when there are, else None: nothing to compare with)."""
+    problem: str | None
+    annotations: dict | None = None
+    sums: dict[str, str] | None = None
+
+
+def checked_clip(folder: Path) -> CheckedClip:
+    """clip_problem's checks, each file read once; the annotations come back parsed."""
+    annotations, why = _checked_structure(folder)
     if why:
-        return why
+        return CheckedClip(why)
     expected = recorded_sums(folder)
-    return sums_problem(expected, compute_sums(folder)) if expected is not None else None
+    why = sums_problem(expected, compute_sums(folder)) if expected is not None else None
+    return CheckedClip(why) if why else CheckedClip(None, annotations, expected)
 
 
 def checked_sums(folder: Path, record: bool = False) -> dict[str, str]:

@@ -24,13 +24,13 @@ from pathlib import Path
 
 from detector_adapters.base import PROTOCOL_VERSION, Adapter
 
-from .clipcheck import checked_sums, clip_problem
+from .clipcheck import checked_clip, compute_sums, paused_gc
 from .executors import sigterm_as_interrupt
 from .results import RESULT_SCHEMA, write_result
 from .runner import NOT_STARTED, LiveProcesses, RunRecord, run_clip
 from .sandbox import ClipChanged, private_view
 from .scoring import error_score, score_clip
-from .truth import ClipError, ClipTruth, check_complete, load_clip
+from .truth import ClipError, ClipTruth, check_complete, truth_from_annotations
 
 PREPARE_FAILED = "prepare_failed"
 CLIP_CHANGED = "clip_changed"
@@ -94,20 +94,22 @@ def _log(message: str) -> None:
 
 
 def load_clips(clip_dirs: list[Path]) -> list[tuple[ClipTruth, dict]]:
-    """(truth, checksums) of every clip, checked; raises ClipError naming the clip and why."""
+    """(truth, checksums) of every clip, checked; raises ClipError naming the clip and why.
+    The cycle collector is paused throughout (clipcheck.paused_gc): parsed annotations and
+    truth hold no cycles, and each clip's annotations are freed by reference counting."""
     loaded = []
     first_folder: dict[str, Path] = {}
-    for folder in clip_dirs:
-        folder = Path(folder)
-        problem = clip_problem(folder)
-        if problem:
-            raise ClipError(f"clip folder {folder}: {problem}")
-        truth = load_clip(folder)
-        if truth.clip_id in first_folder:
-            raise ClipError(f"clip id '{truth.clip_id}' is used by two clip folders: "
-                            f"{first_folder[truth.clip_id]} and {folder}")
-        first_folder[truth.clip_id] = folder
-        loaded.append((truth, checked_sums(folder)))
+    with paused_gc():
+        for folder in map(Path, clip_dirs):
+            check = checked_clip(folder)
+            if check.problem:
+                raise ClipError(f"clip folder {folder}: {check.problem}")
+            truth = truth_from_annotations(check.annotations, folder)
+            if truth.clip_id in first_folder:
+                raise ClipError(f"clip id '{truth.clip_id}' is used by two clip folders: "
+                                f"{first_folder[truth.clip_id]} and {folder}")
+            first_folder[truth.clip_id] = folder
+            loaded.append((truth, check.sums if check.sums is not None else compute_sums(folder)))
     return loaded
 
 
