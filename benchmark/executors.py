@@ -110,8 +110,11 @@ def render_job(job: RenderJob) -> RenderResult:
 
 def _remove_leftovers(out_dir: Path) -> None:
     """A clip folder without COMPLETE is never used: remove it. An interrupted render's
-    <key>.partial stays: the renderer resumes it when it was started for the same spec."""
-    if out_dir.exists():
+    <key>.partial stays: the renderer resumes it when it was started for the same spec.
+    A symlink or a file in the clip's place is removed itself, never what a link points to."""
+    if out_dir.is_symlink() or out_dir.is_file():
+        out_dir.unlink()
+    elif out_dir.exists():
         shutil.rmtree(out_dir)
 
 

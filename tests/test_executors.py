@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 import signal
 import subprocess
 import sys
@@ -106,6 +107,27 @@ def test_an_interrupted_clip_is_never_used_and_is_rendered_again(suite_file, tmp
     resumed = render(suite, cache)
     assert [r.clip_id for r in resumed.rendered] == ["b20"]
     assert (folders[1] / "COMPLETE").is_file()
+
+
+@pytest.mark.parametrize("what", ["symlink to a folder", "dangling symlink", "file"])
+def test_a_link_or_file_in_a_clips_place_is_replaced_and_nothing_it_points_to_is_touched(suite_file, tmp_path, what):
+    path, _ = suite_file
+    cache = tmp_path / "cache"
+    suite = load(path)
+    folders = render(suite, cache).folders
+    precious = tmp_path / "elsewhere"
+    (precious / "frames").mkdir(parents=True)
+    (precious / "frames" / "keep.txt").write_text("keep")
+    target = folders[1]
+    shutil.rmtree(target)
+    if what == "file":
+        target.write_text("not a clip")
+    else:
+        target.symlink_to(precious if what == "symlink to a folder" else tmp_path / "nothing-here")
+    again = render(suite, cache)
+    assert [r.clip_id for r in again.rendered] == ["b20"]
+    assert target.is_dir() and not target.is_symlink() and (target / "COMPLETE").is_file()
+    assert (precious / "frames" / "keep.txt").read_text() == "keep"
 
 
 def test_a_clip_archive_installs_atomically_into_the_cache(suite_file, tmp_path):
