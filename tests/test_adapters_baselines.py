@@ -1,5 +1,6 @@
 """The practitioner baselines (MOG2, dense flow) on hand-made clips under a panning camera."""
 import json
+import subprocess
 
 import numpy as np
 import pytest
@@ -85,3 +86,23 @@ def test_fisher_periodicity_significance_and_band():
     slow = fisher_periodicity(np.sin(2 * np.pi * 0.5 * t) + 0.05 * rng.normal(size=60), rate, params)
     assert not slow[0] and slow[1] < params.f_min_hz and slow[2] < 0.005  # significant but out of band
     assert fisher_periodicity(np.full(60, 3.0), rate, params) == (False, None, 1.0)
+
+
+def typed(text: str, like):
+    """A --dump-config value read as the type of the Python default it is compared with."""
+    if isinstance(like, bool):
+        return {"true": True, "false": False}[text]
+    return type(like)(text)
+
+
+def test_the_paper_numbers_are_read_from_the_cpp_detectors_defaults():
+    from detector_adapters.reference_cpp.paper_defaults import paper_defaults
+    from detector_adapters.reference_cpp_adapter import build
+    dump = subprocess.run([str(build()), "--dump-config"], capture_output=True, text=True, check=True).stdout
+    compiled = dict(line.split(" = ", 1) for line in dump.splitlines() if " = " in line)
+    defaults = paper_defaults()
+    assert compiled.keys() == defaults.keys()
+    assert {name: typed(compiled[name], value) for name, value in defaults.items()} == defaults
+    params = BaselineParams()
+    assert (params.window_s, params.f_min_hz, params.f_max_hz, params.significance, params.max_displacement_px,
+            params.ego_min_matches) == (4.0, 0.9, 3.0, 0.005, 30.0, 10)

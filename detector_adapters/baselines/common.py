@@ -22,17 +22,21 @@ import cv2
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
+from detector_adapters.reference_cpp.paper_defaults import paper_defaults
+
+PAPER = paper_defaults()  # the paper's numbers, written once in the C++ detector's params.def
+
 
 @dataclass(frozen=True)
 class BaselineParams:
     """Every parameter of the baselines, with its one default."""
 
     work_width: int = 320  # frames wider than this are scaled down to it
-    window_s: float = 4.0  # sequence length N = window_s * fps (paper: 4 x fps)
-    f_min_hz: float = 0.9  # band of the motion signal's dominant frequency (paper Sec. III-D)
-    f_max_hz: float = 3.0
-    significance: float = 0.005  # Fisher's g test, 99.5 % confidence (paper Sec. III-C)
-    max_displacement_px: float = 30.0  # stationarity threshold, frame pixels (paper: delta_max)
+    window_s: float = PAPER["window_seconds"]  # sequence length N = window_s * fps (paper: 4 x fps)
+    f_min_hz: float = PAPER["band_min_hz"]  # band of the motion signal's dominant frequency (paper Sec. III-D)
+    f_max_hz: float = PAPER["band_max_hz"]
+    significance: float = PAPER["significance_alpha"]  # Fisher's g test, 99.5 % confidence (paper Sec. III-C)
+    max_displacement_px: float = PAPER["max_displacement_px"]  # stationarity threshold, frame pixels (paper: delta_max)
     min_blob_area: float = 0.0004  # fraction of the working image
     max_blob_area: float = 0.2
     track_timeout_s: float = 0.5
@@ -40,7 +44,7 @@ class BaselineParams:
     min_iou: float = 0.05  # association gate
     box_smoothing: float = 0.3  # weight of a new blob box in the track box
     ego_corners: int = 300
-    ego_min_matches: int = 10  # paper: the homography fails below 10 matches
+    ego_min_matches: int = PAPER["min_matches"]  # paper: the homography fails below 10 matches
 
 
 def working_scale(width: int, params: BaselineParams) -> float:
