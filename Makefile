@@ -22,4 +22,4 @@ bench-score: setup
 	$(PY) -m benchmark.bench_score
 
 bench-scale: setup
-	$(PY) -m benchmark.bench_scale
+	$(PY) -m suites.bench_scale

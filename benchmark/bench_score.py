@@ -28,7 +28,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from .clipcheck import frame_name, record_sums, sha256_file
+from clipformat.check import frame_name, record_sums, sha256_file
 from .detections import parse_lines
 from .harness import load_clips
 from .leaderboard import build

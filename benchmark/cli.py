@@ -10,7 +10,7 @@ import argparse
 import importlib
 import sys
 
-from benchmark.results import OutputFolderError, describe_os_error
+from clipformat.files import OutputFolderError, describe_os_error
 from generator.api import RenderError
 from generator.spec_errors import SpecError
 

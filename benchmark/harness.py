@@ -24,8 +24,8 @@ from pathlib import Path
 
 from detector_adapters.base import PROTOCOL_VERSION, Adapter
 
-from .clipcheck import checked_clip, compute_sums, paused_gc
-from .executors import sigterm_as_interrupt
+from clipformat.check import checked_clip, compute_sums, paused_gc
+from suites.executors import sigterm_as_interrupt
 from .results import RESULT_SCHEMA, write_result
 from .runner import NOT_STARTED, LiveProcesses, RunRecord, run_clip
 from .sandbox import ClipChanged, private_view

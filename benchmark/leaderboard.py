@@ -15,7 +15,7 @@ from . import stats
 from .metrics import (BOOTSTRAP_METHOD, BOOTSTRAP_MIN_CLIPS, CLIP_RATES, COLUMNS, IN_ROW, INTERVAL_METHODS, PAIRED,
                       PERIODICITY_WINDOW_S, bootstrap_intervals, counted_signal, rate, rate_cell, table3,
                       window_note, without_boxes)
-from .results import atomic_write_bytes, atomic_write_json
+from clipformat.files import atomic_write_bytes, atomic_write_json
 from .truth import CONDITION_KEYS
 
 LEADERBOARD_SCHEMA = "wavebench-leaderboard/2"

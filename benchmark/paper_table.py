@@ -12,7 +12,7 @@ import json
 import sys
 from pathlib import Path
 
-from benchmark.suites import suite_path
+from suites.loader import suite_path
 from generator.spec_errors import load_yaml
 
 DEFAULT_SUITES = ("kth-like-mini", "arg-like-mini", "uav-trials-mini")

@@ -13,7 +13,9 @@ import cv2
 import numpy as np
 
 from .detections import MalformedOutput, parse_lines
-from .results import atomic_write_bytes, read_detection_lines
+from clipformat.files import atomic_write_bytes
+
+from .results import read_detection_lines
 from .scoring import CORRECT, FALSE, classify
 from .truth import ClipTruth
 

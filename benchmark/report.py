@@ -19,7 +19,7 @@ from .leaderboard import (NO_PREVIEW, NO_VIDEO, PAIRED_SHOWN, UPPER_BOUND_NOTE, 
                           clip_media, condition_order, display_name, outcome_text, paired_lines, reading_notes,
                           stamp_line)
 from .metrics import BREAKDOWN_COLUMNS, CLIP_RATES, COLUMNS  # noqa: E402
-from .results import atomic_write_bytes  # noqa: E402
+from clipformat.files import atomic_write_bytes  # noqa: E402
 from .sim_real import load_comparisons, sim_real_html  # noqa: E402
 from .truth import CONDITION_KEYS  # noqa: E402
 

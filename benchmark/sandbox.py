@@ -35,7 +35,7 @@ from pathlib import Path
 
 from detector_adapters.base import PLATFORM_FILE, PROTOCOL_VERSION
 
-from .clipcheck import ANNOTATIONS
+from clipformat.check import ANNOTATIONS
 from .truth import ClipError
 
 READ_ONLY_FILE = stat.S_IRUSR | stat.S_IRGRP | stat.S_IROTH

@@ -18,7 +18,7 @@ import numpy as np
 from . import stats
 from .leaderboard import LEADERBOARD_SCHEMA, results_from_clip_table
 from .metrics import CLIP_RATES, rate
-from .results import atomic_write_bytes, atomic_write_json
+from clipformat.files import atomic_write_bytes, atomic_write_json
 
 SCHEMA = "wavebench-sim-vs-real/1"
 FILE_PREFIX = "sim-vs-real-"

@@ -17,7 +17,7 @@ import numpy as np
 
 from detector_adapters.signalling import SIGNAL_ACTION, is_signalling
 
-from .results import SAFE_NAME
+from clipformat.names import SAFE_NAME
 
 CONDITION_KEYS = ("altitude_m", "light", "shake", "distractors")
 

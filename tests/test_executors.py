@@ -14,9 +14,9 @@ from pathlib import Path
 import pytest
 import suites_standin as standin
 
-from benchmark.cache import RenderError, ensure_rendered, render_suite
-from benchmark.executors import RenderJob, _ray_render, _tar_folder, install_archive
-from benchmark.suites import Versions, load_suite
+from suites.cache import RenderError, ensure_rendered, render_suite
+from suites.executors import RenderJob, _ray_render, _tar_folder, install_archive
+from suites.loader import Versions, load_suite
 
 VERSIONS = Versions(generator="0.1.0", blender="5.0.1")
 STANDIN = "suites_standin:render_scene"
@@ -167,8 +167,8 @@ DRIVER = """\
 import sys
 sys.path.insert(0, {tests!r})
 import suites_standin as standin
-from benchmark.cache import render_suite
-from benchmark.suites import Versions, load_suite
+from suites.cache import render_suite
+from suites.loader import Versions, load_suite
 suite = load_suite({suite!r}, resolve=standin.resolve_scene, versions=Versions("0.1.0", "5.0.1"))
 render_suite(suite, workers=2, cache_dir={cache!r}, progress=False, renderer="suites_standin:render_scene")
 """

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from benchmark.cache import render_suite
-from benchmark.suites import load_suite
+from suites.cache import render_suite
+from suites.loader import load_suite
 
 REPO = Path(__file__).resolve().parent.parent
 BASE = REPO / "scenes" / "suites" / "bases" / "field-hover.yaml"

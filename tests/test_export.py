@@ -18,8 +18,8 @@ import pytest
 from pycocotools.coco import COCO
 from pycocotools.cocoeval import COCOeval
 
-from benchmark.export import export_suite
-from benchmark.export.clips import ExportError
+from suites.export import export_suite
+from suites.export.clips import ExportError
 
 FPS, WIDTH, HEIGHT, FRAMES = 10.0, 160, 120, 25
 

@@ -20,10 +20,10 @@ from pathlib import Path
 import pytest
 import suites_standin as standin
 
-from benchmark.cache import render_suite
+from suites.cache import render_suite
 from benchmark.cli import main as wavebench
 from benchmark.realism.sources import open_source
-from benchmark.suites import Versions, load_suite
+from suites.loader import Versions, load_suite
 from benchmark.truth import ClipError
 from detector_adapters.registry import load_registration
 from generator import api
@@ -219,7 +219,7 @@ def test_a_second_render_into_a_folder_being_written_is_refused_and_touches_noth
 
 def test_the_suite_executor_and_the_renderer_share_one_lock_without_deadlock(tmp_path, monkeypatch):
     """render-suite holds <key>.lock and calls render_scene, which takes the same lock again."""
-    from benchmark.executors import key_lock
+    from suites.executors import key_lock
     monkeypatch.setattr(api, "run_worker", fake_worker)
     scene = write(tmp_path / "scene.yaml", TINY)
     with key_lock(tmp_path / "key"):

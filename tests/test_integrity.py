@@ -17,10 +17,10 @@ from pathlib import Path
 import pytest
 import suites_standin as standin
 
-from benchmark.cache import render_suite
+from suites.cache import render_suite
 from benchmark.cli import main as wavebench
 from benchmark.results import load_clip_results
-from benchmark.suites import Versions, load_suite
+from suites.loader import Versions, load_suite
 from detector_adapters.registry import load_registration
 from generator.spec_errors import SpecError
 from handmade_clips import Figure, write_clip

@@ -1,5 +1,7 @@
 """The project's own imports, read with ast (nothing is imported): no import cycle, and no
-arrow from detector_adapters/ or generator/ up into benchmark/ (docs/architecture.md).
+arrow up the layers of docs/architecture.md: clipformat/ imports no other package of the
+project; generator/ neither suites/ nor benchmark/; suites/ (suite production) not
+benchmark/ (scoring); detector_adapters/ neither suites/ nor benchmark/.
 
 Every import counts, also one inside a function: a deferred import hides a cycle from the
 interpreter, not from the reader.
@@ -10,8 +12,13 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
-PACKAGES = ("generator", "benchmark", "detector_adapters")
-UPWARD = {"generator": "benchmark", "detector_adapters": "benchmark"}  # package: what it must not import
+PACKAGES = ("clipformat", "generator", "suites", "benchmark", "detector_adapters")
+UPWARD = {  # package: the packages it must not import
+    "clipformat": {"generator", "suites", "benchmark", "detector_adapters"},
+    "generator": {"suites", "benchmark", "detector_adapters"},
+    "suites": {"benchmark", "detector_adapters"},
+    "detector_adapters": {"suites", "benchmark"},
+}
 
 
 def module_name(path: Path) -> str:
@@ -88,7 +95,7 @@ def cycles(graph: dict[str, set[str]]) -> list[frozenset]:
 def test_the_walk_sees_the_imports_it_should(graph):
     assert "benchmark.metrics" in graph["benchmark.leaderboard"]
     assert "benchmark.harness" in graph["benchmark.commands.run"]  # relative, two dots
-    assert "benchmark.suites" in graph["benchmark.cache"]  # absolute
+    assert "suites.loader" in graph["suites.cache"]  # absolute
 
 
 def test_no_import_cycle(graph):
@@ -100,8 +107,8 @@ def test_a_cycle_is_found():
 
 
 @pytest.mark.parametrize("package", sorted(UPWARD))
-def test_no_import_up_into_benchmark(graph, package):
+def test_no_import_up_the_layers(graph, package):
     forbidden = UPWARD[package]
     arrows = sorted(f"{m} -> {t}" for m, targets in graph.items() if m.split(".")[0] == package
-                    for t in targets if t.split(".")[0] == forbidden)
-    assert not arrows, f"{package} imports {forbidden}: {arrows}"
+                    for t in targets if t.split(".")[0] in forbidden)
+    assert not arrows, f"{package} imports {sorted(forbidden)}: {arrows}"

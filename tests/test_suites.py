@@ -6,7 +6,7 @@ import textwrap
 import pytest
 import suites_standin as standin
 
-from benchmark.suites import Versions, load_suite
+from suites.loader import Versions, load_suite
 from generator.spec_errors import SpecError
 
 VERSIONS = Versions(generator="0.1.0", blender="5.0.1")
@@ -157,7 +157,7 @@ def test_render_suite_reports_a_bad_suite_with_file_line_and_key(tmp_path, capsy
 
 
 def test_every_shipped_suite_loads_with_the_real_resolver():
-    from benchmark.suites import SUITES_DIR
+    from suites.loader import SUITES_DIR
     sizes = {}
     for path in sorted(SUITES_DIR.glob("*-mini.yaml")) + [SUITES_DIR / "ci-smoke.yaml", SUITES_DIR / "uav-trials.yaml"]:
         suite = load_suite(path)

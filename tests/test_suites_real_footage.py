@@ -9,9 +9,9 @@ import cv2
 import numpy as np
 import pytest
 
-from benchmark.cache import ensure_rendered
-from benchmark.real_footage import box_metrics_available
-from benchmark.suites import load_suite
+from suites.cache import ensure_rendered
+from suites.real_footage import box_metrics_available
+from suites.loader import load_suite
 from generator.spec_errors import SpecError
 
 

@@ -11,10 +11,10 @@ from pathlib import Path
 
 from detector_adapters.registry import AdapterError, Registry
 
-from .. import suites
-from ..cache import ensure_rendered
+import suites.loader as suites
+from suites.cache import ensure_rendered
 from ..harness import SuiteInfo, describe_failures
-from ..results import writable_folder
+from clipformat.files import writable_folder
 from ..truth import ClipError, load_clip
 from .run import DEFAULT_RESULTS, score_and_publish
 

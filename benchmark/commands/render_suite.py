@@ -10,7 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from benchmark.executors import EXECUTORS
+from suites.executors import EXECUTORS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -30,9 +30,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from benchmark.cache import RenderError, cache_root, clips_dir, render_suite
-    from benchmark.results import writable_folder
-    from benchmark.suites import load_suite
+    from suites.cache import RenderError, cache_root, clips_dir, render_suite
+    from clipformat.files import writable_folder
+    from suites.loader import load_suite
 
     suite = load_suite(args.suite)
     if args.list:
@@ -42,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
         return 0
     formats = [f for f in args.export.split(",") if f]
     if formats:
-        from benchmark.export import EXPORTERS
+        from suites.export import EXPORTERS
         unknown = [f for f in formats if f not in EXPORTERS]
         if unknown:
             print(f"wavebench render-suite: unknown export format {unknown[0]!r} "
@@ -61,7 +61,7 @@ def run(args: argparse.Namespace) -> int:
           f"rendered {len(report.rendered)}, reused {report.reused}, {report.seconds:.1f} s; "
           f"clips in {clips_dir(args.cache_dir) if suite.kind != 'real' else 'the real-footage cache'}")
     if formats:
-        from benchmark.export import export_suite
+        from suites.export import export_suite
         out = args.export_dir or Path("out") / suite.name
         written = export_suite([(c.id, f) for c, f in zip(suite.clips, report.folders)], out, formats, suite.name)
         for fmt, path in written.items():

@@ -9,7 +9,8 @@ from detector_adapters.registry import AdapterError, Registry, valid_timeout
 
 from ..harness import SuiteInfo, describe_failures, hash_of_clips, run_adapters
 from ..publish import DEFAULT_MAX_PREVIEWS, publish
-from ..results import SAFE_NAME, writable_folder
+from clipformat.files import writable_folder
+from clipformat.names import SAFE_NAME
 from ..truth import ClipError, find_clips, load_clip
 
 DEFAULT_RESULTS = Path("results")
@@ -66,8 +67,8 @@ def resolve_source(args, render: bool = True) -> tuple[list[Path], SuiteInfo]:
             raise ClipError(f"--clips {args.clips}: suite name {name!r} is not letters, digits, '.', '_' or '-'; "
                             f"give one with --name")
         return clips, SuiteInfo(name, hash_of_clips(clips))
-    from .. import suites
-    from ..cache import ensure_rendered
+    import suites.loader as suites
+    from suites.cache import ensure_rendered
     suite = suites.load_suite(args.suite)
     if not render:
         return [], SuiteInfo(suite.name, suite.hash)

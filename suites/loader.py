@@ -31,7 +31,7 @@ import re
 from pathlib import Path
 from typing import Any, Callable
 
-from benchmark.suite_model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions, canonical_hash, canonical_json
+from suites.model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions, canonical_hash, canonical_json
 from generator import source_version
 from generator.spec_errors import SpecDocument, SpecError, load_yaml
 
@@ -80,7 +80,7 @@ def load_suite(name_or_path: str | Path, resolve: Resolver | None = None,
     doc = load_yaml(path)
     data = doc.data
     if isinstance(data, dict) and ("real_footage" in data or data.get("format") == "wavebench-real/1"):
-        from benchmark.real_footage import load_real_suite
+        from suites.real_footage import load_real_suite
         return load_real_suite(doc, path)
     _check_mapping(doc, (), SUITE_KEYS)
     name = data.get("name", path.stem)

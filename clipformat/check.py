@@ -23,7 +23,7 @@ from pathlib import Path
 
 import orjson
 
-from .results import atomic_write_json
+from .files import atomic_write_json
 
 SUMS_SUFFIX = ".sums.json"
 SUMS_SCHEMA = "wavebench-sums/1"

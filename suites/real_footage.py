@@ -18,8 +18,8 @@ from pathlib import Path
 
 import cv2
 
-from benchmark.export.ava import ACTIONS
-from benchmark.suite_model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions
+from suites.export.ava import ACTIONS
+from suites.model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions
 from generator import assets
 from generator.spec_errors import SpecDocument, SpecError, load_yaml
 

@@ -16,7 +16,7 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
-from benchmark.export.clips import ExportClip, ExportError, visible_persons
+from suites.export.clips import ExportClip, ExportError, visible_persons
 
 # Action ids of the dataset format (docs/dataset-format.md), numbered from 1 as in AVA.
 ACTIONS = ("wave_both", "wave_one", "walk", "run", "stand", "dig", "jumping_jacks", "arm_circles", "clap")

@@ -1,17 +1,17 @@
 """Export a rendered suite to common formats: COCO JSON (boxes), MOT text (tracks) and
 AVA-style CSV (action boxes). Each exporter reads only clip folders (docs/dataset-format.md).
 
-    from benchmark.export import export_suite
+    from suites.export import export_suite
     export_suite([("wave-10m", folder), ...], out_dir, formats=("coco", "mot", "ava"))
 """
 from __future__ import annotations
 
 from pathlib import Path
 
-from benchmark.export.ava import export_ava
-from benchmark.export.clips import ExportClip, read_clips
-from benchmark.export.coco import export_coco
-from benchmark.export.mot import export_mot
+from suites.export.ava import export_ava
+from suites.export.clips import ExportClip, read_clips
+from suites.export.coco import export_coco
+from suites.export.mot import export_mot
 
 EXPORTERS = {"coco": export_coco, "mot": export_mot, "ava": export_ava}
 

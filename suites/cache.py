@@ -23,9 +23,9 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from benchmark.clipcheck import checked_sums, clip_problem, sums_path
-from benchmark.executors import DEFAULT_RENDERER, RenderJob, RenderResult, is_complete, key_lock, run_jobs
-from benchmark.suites import Suite, SuiteClip
+from clipformat.check import checked_sums, clip_problem, sums_path
+from suites.executors import DEFAULT_RENDERER, RenderJob, RenderResult, is_complete, key_lock, run_jobs
+from suites.loader import Suite, SuiteClip
 from generator.api import RenderError
 
 
@@ -83,7 +83,7 @@ def render_suite(suite: Suite, executor: str = "local", workers: int = 1, preset
     """ensure_rendered, returning what was rendered and reused and how long it took."""
     start = time.monotonic()
     if suite.kind == "real":
-        from benchmark.real_footage import ensure_converted
+        from suites.real_footage import ensure_converted
         folders = ensure_converted(suite, cache_dir)
         return RenderReport(folders=folders, seconds=time.monotonic() - start)
     root = clips_dir(cache_dir)

@@ -17,7 +17,7 @@ import json
 import os
 from pathlib import Path
 
-from benchmark.export.clips import ExportClip, visible_persons, xywh
+from suites.export.clips import ExportClip, visible_persons, xywh
 
 PERSON = {"id": 1, "name": "person", "supercategory": "person",
           "keypoints": ["left_hand", "right_hand"], "skeleton": []}

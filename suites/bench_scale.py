@@ -1,7 +1,7 @@
 """Scale benchmark of suite rendering; prints numbers, asserts nothing.
 
-    python -m benchmark.bench_scale                 # all three parts
-    python -m benchmark.bench_scale --part memory --memory-clips 50
+    python -m suites.bench_scale                 # all three parts
+    python -m suites.bench_scale --part memory --memory-clips 50
 
 - throughput: the same tiny clips rendered by 1 and by 2 local workers into fresh caches;
   clips per hour and the ratio (target >= 1.7x on a 2-core machine).
@@ -25,8 +25,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from benchmark.cache import render_suite
-from benchmark.suites import load_suite
+from suites.cache import render_suite
+from suites.loader import load_suite
 
 REPO = Path(__file__).resolve().parent.parent
 BASE_SCENE = REPO / "scenes" / "suites" / "bases" / "field-hover.yaml"
@@ -108,7 +108,7 @@ def bench_cache(work: Path, suite_name: str, workers: int) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m benchmark.bench_scale", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m suites.bench_scale", description=__doc__.splitlines()[0])
     parser.add_argument("--part", choices=("throughput", "memory", "cache", "all"), default="all")
     parser.add_argument("--clips", type=int, default=8, help="clips for the throughput part")
     parser.add_argument("--duration", type=float, default=3.0, help="seconds per throughput clip (10 fps)")

@@ -19,7 +19,7 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-from benchmark.export.clips import ExportClip, visible_persons, xywh
+from suites.export.clips import ExportClip, visible_persons, xywh
 
 PEDESTRIAN = 1
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from benchmark.results import SAFE_NAME
+from clipformat.names import SAFE_NAME
 
 CLIP_ID_PATTERN = SAFE_NAME
 
