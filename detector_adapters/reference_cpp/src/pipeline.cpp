@@ -42,6 +42,14 @@ int window_for(const Params& p, double fps) {
 
 }  // namespace
 
+double kalman_step_seconds(const Params& p, double fps, int frames) {
+    const double per_frame = p.kalman_frame_seconds > 0 ? p.kalman_frame_seconds : 1.0 / fps;
+    if (p.kalman_skipped_frame_seconds < 0) return frames * per_frame;
+    // The library's wall clock: a frame whose motion estimate failed costs it far less than a
+    // processed one.
+    return per_frame + (frames - 1) * p.kalman_skipped_frame_seconds;
+}
+
 Pipeline::Pipeline(const Params& params, double fps, PathOptions path)
     : params_(params),
       path_(path),
@@ -109,8 +117,7 @@ FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
     out.times.salient = clock.lap();
 
     // The tracks move by the time since they were last updated (skipped frames included).
-    const double per_frame = params_.kalman_frame_seconds > 0 ? params_.kalman_frame_seconds : 1.0 / fps_;
-    const double dt = tracked_index_ ? (index - *tracked_index_) * per_frame : 0.0;
+    const double dt = tracked_index_ ? kalman_step_seconds(params_, fps_, index - *tracked_index_) : 0.0;
     tracks_.update(observations, motion->t_to_prev, dt, motion_image_);
     tracked_index_ = index;
     out.times.tracking = clock.lap();

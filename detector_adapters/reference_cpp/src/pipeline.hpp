@@ -39,6 +39,11 @@ struct PathOptions {
     Clock clock = Clock::Wall;  // what timings_ms measures
 };
 
+// The Kalman step for `frames` input frames since the tracks were last updated (the frames
+// between were skipped: their motion estimate failed): kalman_frame_seconds (or 1/fps) per
+// frame, or with kalman_skipped_frame_seconds >= 0 one such step plus that much per skipped frame.
+double kalman_step_seconds(const Params& params, double fps, int frames);
+
 class Pipeline {
 public:
     Pipeline(const Params& params, double fps, PathOptions path);

@@ -3,7 +3,7 @@
 // assignment (hand-made matrices, and == exhaustive search), the significance test
 // (closed forms), the homography chain (composition and LMedS estimation with outliers),
 // the box tests before inflation, the motion sum's saturation, the FAST threshold, the
-// window length, the track timeout, the library's corner order, LK matches outside the
+// window length, the Kalman step after skipped frames, the track timeout, the library's corner order, LK matches outside the
 // frame, integer boxes, which observations start tracks, and the presets. Exit status 0 = all passed.
 #include <algorithm>
 #include <cmath>
@@ -393,6 +393,24 @@ void test_window_length() {
           "window: a fixed frame count whatever the fps (library)");
 }
 
+void test_kalman_step_after_skipped_frames() {
+    Params p;
+    check(kalman_step_seconds(p, 25.0, 1) == 1.0 / 25 && kalman_step_seconds(p, 25.0, 4) == 4 * (1.0 / 25),
+          "kalman step: 1/fps per frame, skipped frames included (paper)");
+    p.kalman_frame_seconds = 0.002;
+    check(kalman_step_seconds(p, 25.0, 3) == 3 * 0.002, "kalman step: kalman_frame_seconds per frame");
+    p.kalman_skipped_frame_seconds = 0.0003;
+    check(std::abs(kalman_step_seconds(p, 25.0, 1) - 0.002) < 1e-15 &&
+              std::abs(kalman_step_seconds(p, 25.0, 101) - (0.002 + 100 * 0.0003)) < 1e-15,
+          "kalman step: a processed frame's step plus kalman_skipped_frame_seconds per skipped frame (library)");
+    Params q;
+    apply_preset(q, "original");
+    Params r;
+    apply_preset(r, "original_pelican");
+    check(q.kalman_skipped_frame_seconds == 0.0003 && r.kalman_skipped_frame_seconds < 0,
+          "original: 0.3 ms per failed frame; original_pelican (live camera): a whole step");
+}
+
 void test_timeout_on_frames_without_observations() {
     for (bool every_frame : {true, false}) {
         Params p;
@@ -554,6 +572,7 @@ int main() {
     test_fast_threshold();
     test_window_length();
     test_timeout_on_frames_without_observations();
+    test_kalman_step_after_skipped_frames();
     test_corner_order_library();
     test_lk_keep_outside();
     test_integer_geometry();
