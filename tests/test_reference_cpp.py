@@ -297,10 +297,13 @@ def test_config_presets_and_dump(binary, tmp_path):
     original = dump("--preset", "original")
     assert original["significance_alpha"] == "0.05" and original["stationarity_test"] == "false"
     assert (original["max_features"], original["history_frames"], original["dbscan_eps"]) == ("100", "100", "0.2")
-    # Presets built on `original` change only their config's values.
+    # Presets built on `original` change only their config's values (and the Kalman step, which
+    # on pelican's live camera is 1/fps for every frame, failed ones included).
     pelican, ucf = dump("--preset", "original_pelican"), dump("--preset", "original_ucf_arg")
     assert {k for k in original if pelican[k] != original[k]} == {"max_features", "history_frames",
-                                                                  "kalman_frame_seconds"}
+                                                                  "kalman_frame_seconds",
+                                                                  "kalman_skipped_frame_seconds"}
+    assert (original["kalman_skipped_frame_seconds"], pelican["kalman_skipped_frame_seconds"]) == ("0.0003", "-1")
     assert (ucf["max_features"], ucf["history_frames"], ucf["dbscan_eps"]) == ("500", "120", "0.04")
     assert dump("--preset", "original_8bit")["motion_accumulation"] == "8bit_signed"
     wavebench = dump("--preset", "wavebench")
