@@ -107,7 +107,7 @@ class ReferenceCppPaper(_ReferenceCpp):
 
 class ReferenceCppOriginal(_ReferenceCpp):
     name = "reference_cpp_original"
-    version = "3"  # 3: the four library facts of corner_order, lk_keep_outside, integer_geometry, new_tracks
+    version = "4"  # 3: the four library facts of corner_order, lk_keep_outside, integer_geometry, new_tracks; 4: kth.ini: a failed frame adds 0.3 ms to the Kalman step
     description = ("the authors' library's behaviour (16-bit motion sum, dt fixed, not wall-clock) "
                    "with the config it ships for the footage's frame size: kth.ini, pelican.ini or ucf_arg.ini")
 
