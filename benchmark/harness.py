@@ -30,7 +30,7 @@ from .results import RESULT_SCHEMA, write_result
 from .runner import NOT_STARTED, LiveProcesses, RunRecord, run_clip
 from .sandbox import ClipChanged, private_view
 from .scoring import error_score, score_clip
-from .truth import ClipError, ClipTruth, check_complete, truth_from_annotations
+from .clip_truth import ClipError, ClipTruth, check_complete, truth_from_annotations
 
 PREPARE_FAILED = "prepare_failed"
 CLIP_CHANGED = "clip_changed"

@@ -16,7 +16,7 @@ from .metrics import (BOOTSTRAP_METHOD, BOOTSTRAP_MIN_CLIPS, CLIP_RATES, COLUMNS
                       PERIODICITY_WINDOW_S, bootstrap_intervals, counted_signal, rate, rate_cell, table3,
                       window_note, without_boxes)
 from clipformat.files import atomic_write_bytes, atomic_write_json
-from .truth import CONDITION_KEYS
+from .clip_truth import CONDITION_KEYS
 
 LEADERBOARD_SCHEMA = "wavebench-leaderboard/2"
 UPPER_BOUND_NOTE = "it reads the ground truth; it checks the scorer and bounds every metric"

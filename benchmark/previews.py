@@ -17,7 +17,7 @@ from clipformat.files import atomic_write_bytes
 
 from .results import read_detection_lines
 from .scoring import CORRECT, FALSE, classify
-from .truth import ClipTruth
+from .clip_truth import ClipTruth
 
 TILE_WIDTH = 200
 DRAW_LIMIT = 4 * TILE_WIDTH  # tile pixels; anything farther is drawn at this distance

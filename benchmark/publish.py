@@ -10,10 +10,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from . import leaderboard, report
+from . import leaderboard, page
 from .previews import write_preview
 from .results import LEDGER, clip_result_path, load_clip_results, restore_result
-from .truth import ClipTruth
+from .clip_truth import ClipTruth
 
 DEFAULT_MAX_PREVIEWS = 24
 
@@ -67,7 +67,7 @@ def publish(out_dir: Path, suite_name: str, suite_hash: str, truths: list[ClipTr
     board = leaderboard.build(results, suite_name, suite_hash)
     if truths:
         _previews(out_dir, board, results, suite_hash, truths[:max_previews])
-        report.copy_videos(out_dir, truths)  # videos/<clip>.mp4, linked from the per-clip table
-    page = report.write_page(board, out_dir)
+        page.copy_videos(out_dir, truths)  # videos/<clip>.mp4, linked from the per-clip table
+    page_path = page.write_page(board, out_dir)
     leaderboard.write(board, out_dir)  # last: its presence means the folder is complete
-    return board, page
+    return board, page_path

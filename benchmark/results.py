@@ -26,8 +26,6 @@ import fcntl
 import gzip
 import hashlib
 import json
-import os
-import re
 import sys
 import threading
 from contextlib import contextmanager

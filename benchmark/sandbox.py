@@ -36,7 +36,7 @@ from pathlib import Path
 from detector_adapters.base import PLATFORM_FILE, PROTOCOL_VERSION
 
 from clipformat.check import ANNOTATIONS
-from .truth import ClipError
+from .clip_truth import ClipError
 
 READ_ONLY_FILE = stat.S_IRUSR | stat.S_IRGRP | stat.S_IROTH
 READ_ONLY_DIR = READ_ONLY_FILE | stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH

@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 
 from .detections import Detections
 from .trials import score_trial
-from .truth import ClipTruth
+from .clip_truth import ClipTruth
 
 CORRECT, ON_SIGNALLER, FALSE = "correct", "on_signaller", "false"
 FRAME_IOU = 0.3  # frame-level matching threshold against upper-body boxes

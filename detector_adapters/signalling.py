@@ -1,7 +1,7 @@
 """Who is signalling in one frame of a clip's annotations.json (docs/dataset-format.md).
 
 The one definition, read by the oracle (which reports exactly these people) and by the
-scorer (benchmark/truth.py, which judges boxes against them). It lives on the adapter side
+scorer (benchmark/clip_truth.py, which judges boxes against them). It lives on the adapter side
 because adapters must not import benchmark/; benchmark/ may import detector_adapters/.
 """
 from __future__ import annotations

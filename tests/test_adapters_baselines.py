@@ -7,7 +7,7 @@ import pytest
 
 from benchmark.runner import run_clip
 from benchmark.scoring import overlaps, score_clip
-from benchmark.truth import load_clip
+from benchmark.clip_truth import load_clip
 from detector_adapters.baselines.common import BaselineParams, fisher_periodicity
 from detector_adapters.registry import Registry
 from handmade_clips import Figure, write_clip

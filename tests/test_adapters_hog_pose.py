@@ -9,7 +9,7 @@ import pytest
 from benchmark.detections import parse_lines
 from benchmark.runner import run_clip
 from benchmark.scoring import score_clip
-from benchmark.truth import load_clip
+from benchmark.clip_truth import load_clip
 from detector_adapters.baselines import hog
 from detector_adapters.baselines.common import BaselineParams
 from detector_adapters.baselines.pose_gesture import (

@@ -238,7 +238,7 @@ def test_interrupting_a_run_kills_the_adapter_and_keeps_the_earlier_leaderboard(
 
 def test_an_adapter_that_cannot_prepare_costs_its_own_clips_only(tmp_path, clip_folder):
     from benchmark.harness import SuiteInfo, run_adapters
-    from benchmark.truth import find_clips
+    from benchmark.clip_truth import find_clips
     from detector_adapters.base import Adapter
 
     class Unbuildable(Adapter):

@@ -8,7 +8,7 @@ from benchmark.detections import MalformedOutput, parse_lines
 from benchmark.leaderboard import summarize
 from benchmark.scoring import HAND_MARGIN, score_clip
 from benchmark.trials import leg_starts
-from benchmark.truth import ClipError, load_clip, truth_from_annotations
+from benchmark.clip_truth import ClipError, load_clip, truth_from_annotations
 from handmade_clips import Figure, back_and_forth, write_clip
 
 FPS, FRAMES = 15.0, 30

@@ -24,7 +24,7 @@ from suites.cache import render_suite
 from benchmark.cli import main as wavebench
 from benchmark.realism.sources import open_source
 from suites.loader import Versions, load_suite
-from benchmark.truth import ClipError
+from benchmark.clip_truth import ClipError
 from detector_adapters.registry import load_registration
 from generator import api
 from generator.api import resolve_scene

@@ -12,7 +12,7 @@ import json
 import sys
 from pathlib import Path
 
-from .. import report, sim_real
+from .. import page, sim_real
 from ..metrics import CLIP_RATES
 from ..stats import BOOTSTRAP_RESAMPLES, BOOTSTRAP_SEED
 
@@ -41,7 +41,7 @@ def run(args) -> int:
         print(f"wavebench compare-suites: {exc}", file=sys.stderr)
         return 2
     path = sim_real.write(comparison, syn_dir)
-    page = report.write_page(json.loads((syn_dir / "leaderboard.json").read_text()), syn_dir)
+    page_path = page.write_page(json.loads((syn_dir / "leaderboard.json").read_text()), syn_dir)
     print(sim_real.markdown(comparison))
-    print(f"written: {path}, {path.with_suffix('.md')}; page: {page}")
+    print(f"written: {path}, {path.with_suffix('.md')}; page: {page_path}")
     return 0

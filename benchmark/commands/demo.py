@@ -15,7 +15,7 @@ import suites.loader as suites
 from suites.cache import ensure_rendered
 from ..harness import SuiteInfo, describe_failures
 from clipformat.files import writable_folder
-from ..truth import ClipError, load_clip
+from ..clip_truth import ClipError, load_clip
 from .run import DEFAULT_RESULTS, score_and_publish
 
 REPO_ROOT = Path(__file__).resolve().parents[2]

@@ -4,7 +4,7 @@ from __future__ import annotations
 import sys
 
 from ..publish import publish
-from ..truth import ClipError
+from ..clip_truth import ClipError
 from .run import add_source_arguments, resolve_source
 
 

@@ -9,7 +9,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..truth import ClipError
+from ..clip_truth import ClipError
 
 DEFAULT_FRAMES = 12
 

@@ -15,7 +15,7 @@ from detector_adapters.registry import AdapterError, Registry
 from ..harness import run_adapters
 from ..publish import publish
 from ..regression import compare
-from ..truth import ClipError
+from ..clip_truth import ClipError
 from .run import add_source_arguments, resolve_source
 
 

@@ -11,7 +11,7 @@ from ..harness import SuiteInfo, describe_failures, hash_of_clips, run_adapters
 from ..publish import DEFAULT_MAX_PREVIEWS, publish
 from clipformat.files import writable_folder
 from clipformat.names import SAFE_NAME
-from ..truth import ClipError, find_clips, load_clip
+from ..clip_truth import ClipError, find_clips, load_clip
 
 DEFAULT_RESULTS = Path("results")
 

@@ -10,7 +10,7 @@ import numpy as np
 
 from generator.spec_errors import SpecError, load_yaml
 
-from ..truth import ClipError, check_complete
+from ..clip_truth import ClipError, check_complete
 from . import regions as rg
 from .regions_file import RegionsFile, load_regions
 

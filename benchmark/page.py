@@ -21,7 +21,7 @@ from .leaderboard import (NO_PREVIEW, NO_VIDEO, PAIRED_SHOWN, UPPER_BOUND_NOTE, 
 from .metrics import BREAKDOWN_COLUMNS, CLIP_RATES, COLUMNS  # noqa: E402
 from clipformat.files import atomic_write_bytes  # noqa: E402
 from .sim_real import load_comparisons, sim_real_html  # noqa: E402
-from .truth import CONDITION_KEYS  # noqa: E402
+from .clip_truth import CONDITION_KEYS  # noqa: E402
 
 STYLE = """
 body { font-family: sans-serif; margin: 2em; color: #222; }
