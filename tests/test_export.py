@@ -137,3 +137,19 @@ def test_an_edited_annotations_file_is_refused(tmp_path):
     (folder / "annotations.json").write_text((folder / "annotations.json").read_text().replace("10.0", "11.0"))
     with pytest.raises(ExportError, match="does not match the sha256"):
         export_suite([("x", folder)], tmp_path / "out", formats=("coco",))
+
+
+def test_every_generator_action_has_an_ava_id_and_the_published_ids_stay(monkeypatch):
+    import importlib
+
+    from generator.humans import actions
+    import suites.export.ava as ava
+    assert set(ava.ACTION_IDS) == set(actions.ACTIONS)
+    assert sorted(ava.ACTION_IDS.values()) == list(range(1, len(actions.ACTIONS) + 1))
+    assert ava.ACTION_IDS["wave_both"] == 1 and ava.ACTION_IDS["clap"] == 9
+    added = {**actions.ACTIONS, "semaphore": actions.ACTIONS["wave_both"]}  # a new action, as actions.py would add it
+    monkeypatch.setattr(actions, "ACTIONS", added)
+    grown = importlib.reload(ava)
+    assert grown.ACTION_IDS["semaphore"] == len(added) and grown.ACTION_IDS["wave_both"] == 1
+    monkeypatch.undo()
+    importlib.reload(ava)

@@ -16,10 +16,15 @@ from __future__ import annotations
 import csv
 from pathlib import Path
 
+from generator.humans.actions import ACTIONS as GENERATOR_ACTIONS
 from suites.export.clips import ExportClip, ExportError, visible_persons
 
-# Action ids of the dataset format (docs/dataset-format.md), numbered from 1 as in AVA.
-ACTIONS = ("wave_both", "wave_one", "walk", "run", "stand", "dig", "jumping_jacks", "arm_circles", "clap")
+# Action ids (docs/dataset-format.md), numbered from 1 as in AVA. The ids first published stay
+# what they were; an action added to the generator (generator/humans/actions.py, the one list
+# of actions) takes the next id, so adding one touches no file here.
+PUBLISHED_ORDER = ("wave_both", "wave_one", "walk", "run", "stand", "dig", "jumping_jacks", "arm_circles", "clap")
+ACTIONS = tuple(name for name in PUBLISHED_ORDER if name in GENERATOR_ACTIONS) + tuple(
+    name for name in GENERATOR_ACTIONS if name not in PUBLISHED_ORDER)
 ACTION_IDS = {name: index for index, name in enumerate(ACTIONS, start=1)}
 
 
