@@ -72,3 +72,15 @@ def test_leaderboard_is_rebuilt_from_stored_per_clip_results(tmp_path, scored, c
     assert json.loads((results / "tiny" / "leaderboard.json").read_text()) == board
     assert "oracle (upper bound)" in capsys.readouterr().out
     assert wavebench(["leaderboard", "--clips", str(clips), "--results", str(tmp_path)]) == 2
+
+
+def test_a_baseline_of_another_suite_is_refused_unless_allowed(tmp_path, scored, capsys):
+    clips, results, board = scored
+    other = write_baseline(tmp_path / "other.json", {**board, "suite_hash": "0" * 64})
+    argv = ["regress", "--clips", str(clips), "--results", str(results), "--baseline", other, "--no-run"]
+    capsys.readouterr()
+    assert wavebench(argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "other.json: key 'suite_hash'" in err[0] and "--allow-different-suite" in err[0]
+    assert wavebench(argv + ["--allow-different-suite"]) == 0
+    assert "note: suite hash" in capsys.readouterr().err

@@ -28,6 +28,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--verbose", action="store_true", help="print every comparison, not only regressions")
     parser.add_argument("--runtime-tolerance", type=float,
                         help="also fail when ms/frame grows by more than this fraction (e.g. 0.5)")
+    parser.add_argument("--allow-different-suite", action="store_true",
+                        help="compare even when the baseline was scored on another suite hash (other clips, "
+                             "scenes, generator or Blender version): a note, not a refusal")
 
 
 def _refuse_constant(name: str):
@@ -57,10 +60,19 @@ def _load_baseline(path: Path) -> dict:
     return board
 
 
+def _check_same_suite(args, baseline: dict, suite_hash: str) -> None:
+    """A baseline scored on other clips compares nothing like with like: refused, unless asked."""
+    if baseline.get("suite_hash") != suite_hash and not args.allow_different_suite:
+        raise ClipError(f"{args.baseline}: key 'suite_hash': the baseline was scored on suite hash "
+                        f"{baseline.get('suite_hash')}, this suite is {suite_hash} (its clips, scenes, generator "
+                        f"or Blender version differ); give --allow-different-suite to compare anyway")
+
+
 def run(args) -> int:
     try:
         baseline = _load_baseline(args.baseline)
         clips, suite = resolve_source(args)
+        _check_same_suite(args, baseline, suite.hash)
         out_dir = args.results / suite.name
         if args.no_run:
             current = _load_baseline(out_dir / "leaderboard.json")
