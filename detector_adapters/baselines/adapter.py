@@ -12,7 +12,7 @@ from .common import BaselineParams, PeriodicBlobDetector, Stopwatch, working_sca
 
 
 class MotionSource:
-    """Turns each working frame into (H_cur_prev, motion map float32, moving-pixel mask uint8)."""
+    """Turns each working frame into (H_to_cur, motion map float32, moving-pixel mask uint8)."""
 
     @abstractmethod
     def step(self, image, gray, clock: Stopwatch) -> tuple:

@@ -9,8 +9,9 @@ its camera-independent displacement over those frames is small, after the paper'
 Sec. III-C/D parameters. All coordinates are in the *working* image (the frame scaled
 by `scale`); boxes are scaled back to frame pixels on output.
 
-Homography convention: `H_cur_prev` maps a pixel of the previous working frame to the
-current one, `u_cur ~ H_cur_prev @ u_prev`.
+Homography convention, named as in annotations.json (where `H_to_prev` maps this frame's
+pixel to the previous frame's): `H_to_cur` maps a pixel of the previous working frame to the
+current one, `u_cur ~ H_to_cur @ u_prev` (the inverse of the working frame's `H_to_prev`).
 """
 from __future__ import annotations
 
@@ -59,7 +60,7 @@ class EgoMotion:
         self.previous = None
 
     def step(self, gray: np.ndarray) -> np.ndarray:
-        """H_cur_prev for this frame (identity for the first frame or when too few matches)."""
+        """H_to_cur for this frame (identity for the first frame or when too few matches)."""
         previous, self.previous = self.previous, gray
         if previous is None:
             return np.eye(3)
@@ -161,14 +162,14 @@ class PeriodicBlobDetector:
         self.tracks: list[Track] = []
         self.next_id = 1
 
-    def step(self, H_cur_prev: np.ndarray, motion: np.ndarray, mask: np.ndarray) -> list[dict]:
+    def step(self, H_to_cur: np.ndarray, motion: np.ndarray, mask: np.ndarray) -> list[dict]:
         """Advance one frame; `motion` is the per-pixel motion map, `mask` its moving pixels."""
-        return self.step_boxes(H_cur_prev, motion, blobs(mask, self.params))
+        return self.step_boxes(H_to_cur, motion, blobs(mask, self.params))
 
-    def step_boxes(self, H_cur_prev: np.ndarray, motion: np.ndarray, detections: np.ndarray | None) -> list[dict]:
+    def step_boxes(self, H_to_cur: np.ndarray, motion: np.ndarray, detections: np.ndarray | None) -> list[dict]:
         """Advance one frame with detected boxes (working pixels); None: no detector ran on this frame."""
         for track in self.tracks:
-            track.warp(H_cur_prev)
+            track.warp(H_to_cur)
         matched = self._associate(detections)
         integral = cv2.integral(motion.astype(np.float32))
         out = []

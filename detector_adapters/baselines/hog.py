@@ -76,12 +76,12 @@ class HogTracks(PeriodicBlobDetector):
         return track.id in matched
 
 
-def registered_difference(previous: np.ndarray | None, gray: np.ndarray, H_cur_prev: np.ndarray) -> np.ndarray:
+def registered_difference(previous: np.ndarray | None, gray: np.ndarray, H_to_cur: np.ndarray) -> np.ndarray:
     """|current - previous warped into the current frame| in [0, 1]; zeros for the first frame."""
     if previous is None:
         return np.zeros(gray.shape, np.float32)
     h, w = gray.shape
-    warped = cv2.warpPerspective(previous, H_cur_prev, (w, h), borderMode=cv2.BORDER_REPLICATE)
+    warped = cv2.warpPerspective(previous, H_to_cur, (w, h), borderMode=cv2.BORDER_REPLICATE)
     return cv2.absdiff(gray, warped).astype(np.float32) / 255.0
 
 
