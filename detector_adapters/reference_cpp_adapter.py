@@ -122,7 +122,7 @@ class ReferenceCppOriginal(_ReferenceCpp):
 class ReferenceCppWavebench(_ReferenceCpp):
     name = "reference_cpp_wavebench"
     preset = "wavebench"
-    version = "3"
+    version = "4"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal
     uses_platform = True
     description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
                    "only moving features clustered, blurred motion image, failure checks; eps in metres "
@@ -135,7 +135,8 @@ class ReferenceCppWavebench(_ReferenceCpp):
 class ReferenceCppWavebenchBase(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_base"
     uses_platform = False
-    settings = ("dbscan_eps_metres=0", "parallax_height_m=0")
+    settings = ("dbscan_eps_metres=0", "parallax_height_m=0",
+                "fast_threshold=20", "upper_motion_test=false", "signal_min_frames=0")
     description = "wavebench as it was before issue 10: no platform facts, no symmetry test"
 
 
@@ -156,6 +157,20 @@ class ReferenceCppWavebenchNoParallax(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_no_parallax"
     settings = ("parallax_height_m=0",)
     description = "wavebench, ablation: the paper's 30 px stationarity threshold, no parallax allowance"
+
+
+# Ablations of issue 11's additions.
+class ReferenceCppWavebenchNoUpperMotion(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_no_upper_motion"
+    settings = ("upper_motion_test=false",)
+    description = ("wavebench, ablation: no upper-motion test (a periodic track need not have its "
+                   "motion in its box's upper half)")
+
+
+class ReferenceCppWavebenchNoMinFrames(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_no_min_frames"
+    settings = ("signal_min_frames=0",)
+    description = "wavebench, ablation: a track is the signal from its first frame passing the tests"
 
 
 class ReferenceCppNoEgomotion(_ReferenceCpp):

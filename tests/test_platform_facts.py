@@ -180,7 +180,9 @@ def test_eps_in_metres_follows_the_altitude(binary, clips, tmp_path):
     """eps = f * m / Z pixels: at 1 m and f 200 px, 40 px from 5 m keeps the figure (0.3 of 192 px
     high) one cluster; from 400 m eps is half a pixel and nothing clusters."""
     frames = WAVE.frame_count
-    near = detect(binary, clips["wave"], "--preset", "wavebench",
+    # upper_motion_test off: the stick figure's box holds only its arms (motion split ~0.5, below
+    # the preset's 0.6; tests/test_reference_cpp.py), and this test is about eps
+    near = detect(binary, clips["wave"], "--preset", "wavebench", "--set", "upper_motion_test=false",
                   "--platform", str(write_platform(tmp_path / "near.json", 5.0, frames)))[WINDOW + 10:]
     assert sum(any(t["periodic"] and t["stationary"] for t in on_figure(WAVE, r)) for r in near) >= 0.9 * len(near)
     far = detect(binary, clips["wave"], "--preset", "wavebench",

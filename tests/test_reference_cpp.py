@@ -126,7 +126,10 @@ def test_nothing_moving_gives_no_periodic_track(binary, clips, preset):
 
 def test_ablation_without_stationarity_accepts_the_walker(binary, clips):
     assert ReferenceCppNoStationarity().command(clips["walk"], FPS)[-2:] == ["--set", "stationarity_test=false"]
-    late = detect(binary, clips["walk"], *TUNED, "--set", "stationarity_test=false")[WINDOW + 10:]
+    # signal_min_frames=0: the walker's periodic stretches have gaps, and each new stretch would
+    # wait 10 frames (test_signal_min_frames_delays_each_signal_run); this test is about stationarity
+    late = detect(binary, clips["walk"], *TUNED, "--set", "stationarity_test=false",
+                  "--set", "signal_min_frames=0")[WINDOW + 10:]
     assert sum(bool(signal_tracks(r)) for r in late) >= 0.9 * len(late)
 
 
@@ -320,3 +323,58 @@ def test_config_presets_and_dump(binary, tmp_path):
     based = tmp_path / "based.cfg"
     based.write_text("preset = original\nmax_features = 250\n")
     assert dump("--config", str(based)) == {**original, "max_features": "250"}
+
+
+def _platform_file(tmp_path: Path, spec: ClipSpec, altitude_m: float = 10.0) -> Path:
+    """Protocol-2 platform facts for a synthetic clip: a camera looking straight down."""
+    n = spec.frame_count
+    facts = {"protocol": 2, "fps": spec.fps, "width": spec.width, "height": spec.height,
+             "camera": {"K": [[200.0, 0.0, spec.width / 2], [0.0, 200.0, spec.height / 2], [0.0, 0.0, 1.0]]},
+             "telemetry": {"altitude_m": [altitude_m] * n, "gimbal_pitch_deg": [-90.0] * n}}
+    path = tmp_path / "platform.json"
+    path.write_text(json.dumps(facts))
+    return path
+
+
+def test_upper_motion_test_reports_the_split_and_rejects_with_a_reason(binary, clips, tmp_path):
+    """upper_motion_test (issue 11) applies only on frames with platform facts. The stick figure's
+    box holds only its moving arms (the body is still), so its motion splits about evenly (~0.5):
+    it passes a 0.4 threshold and is rejected, with the reason, by 0.99."""
+    platform = str(_platform_file(tmp_path, WAVE))
+    base = ("--preset", "wavebench", "--set", "signal_min_frames=0", "--platform", platform)
+
+    def figure_tracks(lines):
+        return [t for r in lines[WINDOW + 10:] for t in r["tracks"]
+                if centre_inside(t, figure_box(WAVE, r["frame"] / FPS)) and t["p_value"] is not None]
+
+    late = detect(binary, clips["wave"], *base, "--set", "upper_motion_min_fraction=0.4")[WINDOW + 10:]
+    hits = [[t for t in signal_tracks(r) if centre_inside(t, figure_box(WAVE, r["frame"] / FPS))] for r in late]
+    assert sum(bool(h) for h in hits) >= 0.9 * len(late)
+    assert all(0.4 <= t["upper_fraction"] <= 0.6 and t["rejected"] is None for h in hits for t in h)
+    strict = detect(binary, clips["wave"], *base, "--set", "upper_motion_min_fraction=0.99")
+    assert not any(signal_tracks(r) for r in strict)
+    reasons = [t["rejected"] for t in figure_tracks(strict) if t["p_value"] < 0.005 and 0.9 <= t["frequency_hz"] <= 3.0]
+    assert reasons and all("of the motion in the box's upper half < 0.99" in reason for reason in reasons)
+    # Without platform facts (real footage) the test does not apply: as if it were off.
+    without = detect(binary, clips["wave"], "--preset", "wavebench", "--set", "upper_motion_min_fraction=0.99")
+    assert not any("upper_fraction" in t for r in without for t in r["tracks"])
+    assert without == detect(binary, clips["wave"], "--preset", "wavebench", "--set", "upper_motion_test=false")
+
+
+def test_signal_min_frames_delays_each_signal_run(binary, clips):
+    """signal_min_frames = K (issue 11): a track is the signal only from the K-th consecutive frame
+    on which it passes every test; the frames before say so; K = 0 reports them all."""
+    every = detect(binary, clips["wave"], "--preset", "wavebench", "--set", "signal_min_frames=0")
+    held = detect(binary, clips["wave"], "--preset", "wavebench", "--set", "signal_min_frames=8")
+    assert len(every) == len(held)
+    runs: dict = {}
+    checked = 0
+    for a, b in zip(every, held):
+        signal = {t["id"] for t in signal_tracks(a)}
+        runs = {i: runs.get(i, 0) + 1 for i in signal}
+        assert {t["id"] for t in signal_tracks(b)} == {i for i, n in runs.items() if n >= 8}, a["frame"]
+        for t in b["tracks"]:
+            if t["id"] in runs and runs[t["id"]] < 8:
+                assert t["rejected"] == f"not yet the signal: periodic and stationary for {runs[t['id']]} of 8 frames"
+                checked += 1
+    assert checked >= 7 and any(signal_tracks(r) for r in held)

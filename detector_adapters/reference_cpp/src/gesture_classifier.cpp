@@ -61,15 +61,27 @@ double GestureClassifier::displacement_limit(const Track& track, const Homograph
 }
 
 std::string GestureClassifier::rejection(const TrackReport& r, bool band, double limit, const Params& p, int n,
-                                         int window) {
+                                         int window, bool judged_stationary_periodic) {
     if (n < window) return format("window not full: %.0f of %.0f samples", n, window);
     if (!band) return format("signal frequency %.2f Hz outside [%.2f, %.2f] Hz", *r.frequency_hz, p.band_min_hz, p.band_max_hz);
     if (*r.p_value >= p.significance_alpha) return format("not significant: p %.2e >= %.2e", *r.p_value, p.significance_alpha);
     if (r.symmetry && *r.symmetry < p.symmetry_min_correlation)
         return format("not the signal: left/right motion correlation %.2f < %.2f (the arms do not move together)",
                       *r.symmetry, p.symmetry_min_correlation);
+    if (r.upper_fraction && *r.upper_fraction < p.upper_motion_min_fraction)
+        return format("not the signal: %.2f of the motion in the box's upper half < %.2f (no arms above a body)",
+                      *r.upper_fraction, p.upper_motion_min_fraction);
     if (!r.stationary) return format("not stationary: displacement %.1f px >= %.1f px", *r.displacement_px, limit);
+    if (judged_stationary_periodic && p.signal_min_frames > 0 && r.signal_run < p.signal_min_frames)
+        return format("not yet the signal: periodic and stationary for %.0f of %.0f frames", r.signal_run,
+                      p.signal_min_frames);
     return "";
+}
+
+void GestureClassifier::begin_frame() {
+    if (params_.signal_min_frames <= 0) return;
+    previous_runs_.swap(runs_);
+    runs_.clear();
 }
 
 TrackReport GestureClassifier::classify(const Track& track, const Box& box, const HomographyRing& ring,
@@ -79,7 +91,7 @@ TrackReport GestureClassifier::classify(const Track& track, const Box& box, cons
     r.box = box;
     const int samples = static_cast<int>(track.signal.size());
     if (samples < window_) {
-        if (params_.report_rejections) r.rejected = rejection(r, false, 0, params_, samples, window_);
+        if (params_.report_rejections) r.rejected = rejection(r, false, 0, params_, samples, window_, false);
         return r;
     }
 
@@ -94,13 +106,26 @@ TrackReport GestureClassifier::classify(const Track& track, const Box& box, cons
         r.symmetry = correlation(track.left, track.right);
         if (*r.symmetry < params_.symmetry_min_correlation) r.periodic = false;  // periodic, not the signal
     }
-
+    if (params_.upper_motion_test && facts.altitude_m) {
+        double up = 0, low = 0;
+        for (const double v : track.upper) up += v;
+        for (const double v : track.lower) low += v;
+        r.upper_fraction = up + low > 0 ? up / (up + low) : 0.5;
+        if (*r.upper_fraction < params_.upper_motion_min_fraction) r.periodic = false;  // periodic, not the signal
+    }
     const cv::Point2d moved = apply_homography(ring.chain(window_ - 1), track.centres.back());
     const cv::Point2d d = moved - track.centres.front();
     r.displacement_px = std::sqrt(d.x * d.x + d.y * d.y);
     const double limit = displacement_limit(track, ring, facts);
     r.stationary = !params_.stationarity_test || *r.displacement_px < limit;
-    if (params_.report_rejections) r.rejected = rejection(r, band, limit, params_, samples, window_);
+    const bool candidate = r.periodic && r.stationary;
+    if (params_.signal_min_frames > 0) {
+        const auto before = previous_runs_.find(track.id);
+        r.signal_run = candidate ? (before == previous_runs_.end() ? 0 : before->second) + 1 : 0;
+        runs_[track.id] = r.signal_run;
+        if (candidate && r.signal_run < params_.signal_min_frames) r.periodic = false;  // not yet the signal
+    }
+    if (params_.report_rejections) r.rejected = rejection(r, band, limit, params_, samples, window_, candidate);
     return r;
 }
 

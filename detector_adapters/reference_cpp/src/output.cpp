@@ -48,6 +48,7 @@ std::string track_json(const TrackReport& t) {
     s += ", \"displacement_px\": " + optional_number(t.displacement_px, "%.2f");
     s += std::string(", \"stationary\": ") + (t.stationary ? "true" : "false");
     if (t.symmetry) s += ", \"symmetry\": " + number(*t.symmetry, "%.3f");
+    if (t.upper_fraction) s += ", \"upper_fraction\": " + number(*t.upper_fraction, "%.3f");
     if (t.rejected) s += ", \"rejected\": " + (t.rejected->empty() ? std::string("null") : quoted(*t.rejected));
     return s + "}";
 }

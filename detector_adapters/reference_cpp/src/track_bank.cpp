@@ -209,6 +209,13 @@ void TrackBank::update(const std::vector<Observation>& observations, const cv::M
             while (static_cast<int>(track.left.size()) > window_) track.left.pop_front();
             while (static_cast<int>(track.right.size()) > window_) track.right.pop_front();
         }
+        if (params_.upper_motion_test) {
+            const double mid = (read.y0 + read.y1) / 2;
+            track.upper.push_back(d.mean_in(Box{read.x0, read.y0, read.x1, mid}));
+            track.lower.push_back(d.mean_in(Box{read.x0, mid, read.x1, read.y1}));
+            while (static_cast<int>(track.upper.size()) > window_) track.upper.pop_front();
+            while (static_cast<int>(track.lower.size()) > window_) track.lower.pop_front();
+        }
     }
 }
 

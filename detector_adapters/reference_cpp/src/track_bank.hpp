@@ -24,6 +24,7 @@ struct Track {
     std::deque<double> signal;       // D_avg of the track's box, oldest first
     std::deque<cv::Point2d> centres; // box centre in its own frame's pixels, oldest first
     std::deque<double> left, right;  // D_avg of the box's left / right half (symmetry_test only)
+    std::deque<double> upper, lower; // D_avg of the box's upper / lower half (upper_motion_test only)
 };
 
 class TrackBank {
