@@ -229,6 +229,9 @@ def _run_local(jobs: list[RenderJob], workers: int, bars: Progress) -> Iterable[
 
 def _render_into_pipe(job: RenderJob, sender) -> None:
     """Body of a local worker process: one clip, its result sent back through the pipe."""
+    # A run started with SIGINT ignored (a background job of a shell, nohup) passes that on to
+    # its workers; _interrupt's SIGINT must still stop this one and its Blender process.
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     try:
         sender.send(render_job(job))
     except KeyboardInterrupt:  # the run was interrupted; the renderer has stopped Blender

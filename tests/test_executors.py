@@ -174,21 +174,25 @@ render_suite(suite, workers=2, cache_dir={cache!r}, progress=False, renderer="su
 """
 
 
-def test_sigterm_stops_the_run_and_the_rerun_renders_only_what_was_missing(suite_file, tmp_path):
+@pytest.mark.parametrize("sigint", ["handled", "ignored by the launching shell"])
+def test_sigterm_stops_the_run_and_the_rerun_renders_only_what_was_missing(suite_file, tmp_path, sigint):
     path, log = suite_file
     scene = path.parent.parent / "tiny.yaml"
-    scene.write_text(scene.read_text().replace("num_frames: 3", "num_frames: 8") + "seconds_per_frame: 0.2\n")
+    scene.write_text(scene.read_text().replace("num_frames: 3", "num_frames: 8") + "seconds_per_frame: 0.5\n")
     cache = tmp_path / "cache"
     script = DRIVER.format(tests=str(Path(__file__).parent), suite=str(path), cache=str(cache))
-    process = subprocess.Popen([sys.executable, "-c", script], cwd=Path(__file__).parent.parent)
+    ignore = (lambda: signal.signal(signal.SIGINT, signal.SIG_IGN)) if sigint != "handled" else None
+    process = subprocess.Popen([sys.executable, "-c", script], cwd=Path(__file__).parent.parent, preexec_fn=ignore)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not (len(list(cache.glob("clips/*/COMPLETE"))) >= 2
                                                and list(cache.glob("clips/*.partial/frames/*.png"))):
         time.sleep(0.05)  # until two clips are done and a third is part-way through
+    done_before = len(list(cache.glob("clips/*/COMPLETE")))
     process.send_signal(signal.SIGTERM)
     assert process.wait(timeout=20) != 0
     finished = len(list(cache.glob("clips/*/COMPLETE")))
-    assert 2 <= finished < 4
+    assert 2 <= finished < 4 and finished <= done_before + 1  # a clip on its last frame may still finish
+    assert list(cache.glob("clips/*.partial"))  # the clip part-way through was stopped, not finished
     assert not any(p.name.endswith(".partial") and (p / "COMPLETE").exists() for p in (cache / "clips").iterdir())
     time.sleep(2.0)  # longer than one clip: a worker left running would log a render here
     assert len(standin.rendered_names(log)) == finished
