@@ -122,11 +122,6 @@ def _frames_problem(folder: Path, num_frames: int) -> str | None:
     return None
 
 
-def structure_problem(folder: Path) -> str | None:
-    """Why the folder is not a whole clip (without checksums), or None."""
-    return _checked_structure(folder)[1]
-
-
 def _checked_structure(folder: Path) -> tuple[dict | None, str | None]:
     """(the parsed annotations, None) for a whole clip, else (None, why not)."""
     complete, why = _read_json(folder / "COMPLETE", "COMPLETE")
