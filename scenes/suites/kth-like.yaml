@@ -1,10 +1,13 @@
-# KTH analogue at the paper's size: 25 actors x 4 scenarios x wave, walk, run = 300 clips of 20 s (Tables II, III: 100 clips per action).
+# KTH analogue: 8 actors x 4 scenarios x wave, walk, run = 96 clips of 20 s (32 per action;
+# the paper's Tables II, III have 100 per action). Sized to render in about an hour on two
+# cores (48,000 frames at 160x120, ~0.19 s per frame per worker); actor 1 is kth-like-mini's,
+# so its 12 clips come from the same cache entries.
 # KTH (paper Sec. IV-A): static camera, homogeneous background, 160x120 at 25 fps, four
 # scenarios: plain (s1), scale change (s2: here the camera moves between 13 and 9 m from
 # the person), other clothes (s3), light change (s4). An "actor" is a seed: it draws the
 # person's body and outfit.
 name: kth-like
-description: "KTH analogue at the paper's size: 25 actors x 4 scenarios x wave, walk, run = 300 clips of 20 s (Tables II, III: 100 clips per action)"
+description: "KTH analogue: 8 actors x 4 scenarios x wave, walk, run = 96 clips of 20 s (32 per action; the paper has 100)"
 preset: final
 paper: {table: "II, III", dataset: KTH, clips_per_action: 100, detection_rate: 0.78,
         fdr_wave: 0.0, miss_rate: 0.22, fdr_walk: 0.13, fdr_run: 0.0}
@@ -31,7 +34,7 @@ clips:
             scale: *scale
             clothes: {actors: [{id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90, body: *clothes}]}
             light: *light
-        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25]}
+        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8]}
   - sweep:
       scene: bases/kth.yaml
       id: "kth-walk-{scenario}-a{actor}"
@@ -44,7 +47,7 @@ clips:
             scale: *scale
             clothes: {actors: [{id: 1, action: walk, path: [[-3.0, 0.5], [3.0, 0.5]], body: *clothes}]}
             light: *light
-        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25]}
+        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8]}
   - sweep:
       scene: bases/kth.yaml
       id: "kth-run-{scenario}-a{actor}"
@@ -57,4 +60,4 @@ clips:
             scale: *scale
             clothes: {actors: [{id: 1, action: run, path: [[-4.0, 0.8], [4.0, 0.8]], body: *clothes}]}
             light: *light
-        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25]}
+        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8]}
