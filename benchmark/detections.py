@@ -18,6 +18,8 @@ import math
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
+import orjson
+
 
 class MalformedOutput(ValueError):
     """Adapter output that is not the protocol's shape; names the stdout line."""
@@ -53,6 +55,18 @@ def _reject_constant(token: str) -> float:
 
 
 _decoder = json.JSONDecoder(parse_constant=_reject_constant)
+
+
+def _decode(text: str):
+    """One protocol line: orjson for speed (a suite's output is millions of lines); what it
+    refuses (NaN, Infinity, 1e400, lone surrogates) goes through the standard decoder, so a
+    line is accepted exactly when json accepts it. One difference: orjson reads an integer
+    beyond 64 bits as a float (a frame number of 2^70 is then 'not an integer', not 'out of
+    range')."""
+    try:
+        return orjson.loads(text)
+    except orjson.JSONDecodeError:
+        return _decoder.decode(text)
 
 
 _COORD_TYPES = frozenset({int, float, type(None)})  # bool is its own type, so never a coordinate
@@ -121,7 +135,7 @@ def parse_lines(lines, num_frames: int) -> Detections:
             out.warn("blank_lines")
             continue
         try:
-            record = _decoder.decode(text)
+            record = _decode(text)
         except json.JSONDecodeError as exc:
             raise MalformedOutput(f"{where}: not valid JSON ({exc.msg}): {text[:80]!r}") from None
         if not isinstance(record, dict):

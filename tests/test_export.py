@@ -18,6 +18,7 @@ import pytest
 from pycocotools.coco import COCO
 from pycocotools.cocoeval import COCOeval
 
+from generator.humans.actions import ACTIONS
 from suites.export import export_suite
 from suites.export.clips import ExportError
 
@@ -117,7 +118,7 @@ def test_ava_csv_has_normalised_action_boxes_at_one_second_keyframes(exported):
     assert near.person.tolist() == [1, 2, 1, 1, 2]
     label_map = (paths["ava"].parent / "t_action_list.pbtxt").read_text()
     ids = {name: int(i) for name, i in re.findall(r'name: "(\w+)"\s+id: (\d+)', label_map)}
-    assert len(ids) == 9
+    assert set(ids) == set(ACTIONS)  # every generator action, however many there are
     assert near.action.tolist() == [ids["stand"], ids["walk"], ids["wave_both"], ids["wave_both"], ids["walk"]]
     row = near.iloc[3]
     assert np.allclose([row.x1, row.y1, row.x2, row.y2], [20 / WIDTH, 30 / HEIGHT, 30 / WIDTH, 60 / HEIGHT],

@@ -163,4 +163,4 @@ def test_every_shipped_suite_loads_with_the_real_resolver():
         suite = load_suite(path)
         sizes[suite.name] = len(suite.clips)
         assert len(set(suite.clip_keys())) == len(suite.clips), f"{path}: two clips render the same thing"
-    assert sizes["uav-trials"] == 22 and sizes["ci-smoke"] == 4 and sizes["kth-like-mini"] == 12
+    assert sizes["uav-trials"] == 22 and sizes["ci-smoke"] == 4 and sizes["kth-like-mini"] == 24

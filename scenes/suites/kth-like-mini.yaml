@@ -1,10 +1,11 @@
-# KTH analogue, mini: 1 actor x 4 scenarios x wave, walk, run = 12 clips of 20 s (KTH clips are ~20 s: person15_handwaving is 23 s).
+# KTH analogue, mini: 2 actors (sparse and speckled ground, bases/kth.yaml) x 4 scenarios x
+# wave, walk, run = 24 clips of 20 s (KTH clips are ~20 s: person15_handwaving is 23 s).
 # KTH (paper Sec. IV-A): static camera, homogeneous background, 160x120 at 25 fps, four
 # scenarios: plain (s1), scale change (s2: here the camera moves between 13 and 9 m from
 # the person), other clothes (s3), light change (s4). An "actor" is a seed: it draws the
 # person's body and outfit.
 name: kth-like-mini
-description: "KTH analogue, mini: 1 actor x 4 scenarios x wave, walk, run = 12 clips of 20 s (KTH clips are ~20 s: person15_handwaving is 23 s)"
+description: "KTH analogue, mini: 2 actors (sparse and speckled ground) x 4 scenarios x wave, walk, run = 24 clips of 20 s"
 preset: final
 paper: {table: "II, III", dataset: KTH, clips_per_action: 100, detection_rate: 0.78,
         fdr_wave: 0.0, miss_rate: 0.22, fdr_walk: 0.13, fdr_run: 0.0}
@@ -18,6 +19,11 @@ definitions:
   wave: &wave {id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90}
   walk: &walk {id: 1, action: walk, path: [[-5.0, 0.5], [5.0, 0.5]]}     # out of the 3.8 m wide view and back, as KTH actors do
   run: &run {id: 1, action: run, path: [[-8.0, 0.8], [8.0, 0.8]]}        # off screen ~2 s at each end
+  speckled: &speckled {kind: stubble, detail: 1.0, contrast: 0.4}   # FAST-30 20, noise 3.7, high-pass 6.1 (person04_running_d1: 24, 5.9, 7.6)
+  actors: &actors                    # odd actors: the base's sparse ground; even: speckled
+    values:
+      "1": {seed: 1}
+      "2": {seed: 2, world: {ground: *speckled}}
 clips:
   - sweep:
       scene: bases/kth.yaml
@@ -31,7 +37,7 @@ clips:
             scale: *scale
             clothes: {actors: [{id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90, body: *clothes}]}
             light: *light
-        actor: {key: seed, values: [1]}
+        actor: *actors
   - sweep:
       scene: bases/kth.yaml
       id: "kth-walk-{scenario}-a{actor}"
@@ -44,7 +50,7 @@ clips:
             scale: *scale
             clothes: {actors: [{id: 1, action: walk, path: [[-3.0, 0.5], [3.0, 0.5]], body: *clothes}]}
             light: *light
-        actor: {key: seed, values: [1]}
+        actor: *actors
   - sweep:
       scene: bases/kth.yaml
       id: "kth-run-{scenario}-a{actor}"
@@ -57,4 +63,4 @@ clips:
             scale: *scale
             clothes: {actors: [{id: 1, action: run, path: [[-4.0, 0.8], [4.0, 0.8]], body: *clothes}]}
             light: *light
-        actor: {key: seed, values: [1]}
+        actor: *actors

@@ -1,13 +1,15 @@
-# KTH analogue: 8 actors x 4 scenarios x wave, walk, run = 96 clips of 20 s (32 per action;
+# KTH analogue: 6 actors x 4 scenarios x wave, walk, run = 72 clips of 20 s (24 per action;
 # the paper's Tables II, III have 100 per action). Sized to render in about an hour on two
-# cores (48,000 frames at 160x120, ~0.19 s per frame per worker); actor 1 is kth-like-mini's,
-# so its 12 clips come from the same cache entries.
+# cores (36,000 frames at 160x120, ~0.19 s per frame per worker); actors 1 and 2 are
+# kth-like-mini's, so its 24 clips come from the same cache entries. Half the actors stand on
+# the base's sparse ground, half on a speckled one: the two real KTH backgrounds measured
+# (bases/kth.yaml).
 # KTH (paper Sec. IV-A): static camera, homogeneous background, 160x120 at 25 fps, four
 # scenarios: plain (s1), scale change (s2: here the camera moves between 13 and 9 m from
 # the person), other clothes (s3), light change (s4). An "actor" is a seed: it draws the
 # person's body and outfit.
 name: kth-like
-description: "KTH analogue: 8 actors x 4 scenarios x wave, walk, run = 96 clips of 20 s (32 per action; the paper has 100)"
+description: "KTH analogue: 6 actors (3 on sparse, 3 on speckled ground) x 4 scenarios x wave, walk, run = 72 clips of 20 s (24 per action; the paper has 100)"
 preset: final
 paper: {table: "II, III", dataset: KTH, clips_per_action: 100, detection_rate: 0.78,
         fdr_wave: 0.0, miss_rate: 0.22, fdr_walk: 0.13, fdr_run: 0.0}
@@ -21,6 +23,15 @@ definitions:
   wave: &wave {id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90}
   walk: &walk {id: 1, action: walk, path: [[-5.0, 0.5], [5.0, 0.5]]}     # out of the 3.8 m wide view and back, as KTH actors do
   run: &run {id: 1, action: run, path: [[-8.0, 0.8], [8.0, 0.8]]}        # off screen ~2 s at each end
+  speckled: &speckled {kind: stubble, detail: 1.0, contrast: 0.4}   # FAST-30 20, noise 3.7, high-pass 6.1 (person04_running_d1: 24, 5.9, 7.6)
+  actors: &actors                    # odd actors: the base's sparse ground; even: speckled
+    values:
+      "1": {seed: 1}
+      "2": {seed: 2, world: {ground: *speckled}}
+      "3": {seed: 3}
+      "4": {seed: 4, world: {ground: *speckled}}
+      "5": {seed: 5}
+      "6": {seed: 6, world: {ground: *speckled}}
 clips:
   - sweep:
       scene: bases/kth.yaml
@@ -34,7 +45,7 @@ clips:
             scale: *scale
             clothes: {actors: [{id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90, body: *clothes}]}
             light: *light
-        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8]}
+        actor: *actors
   - sweep:
       scene: bases/kth.yaml
       id: "kth-walk-{scenario}-a{actor}"
@@ -47,7 +58,7 @@ clips:
             scale: *scale
             clothes: {actors: [{id: 1, action: walk, path: [[-3.0, 0.5], [3.0, 0.5]], body: *clothes}]}
             light: *light
-        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8]}
+        actor: *actors
   - sweep:
       scene: bases/kth.yaml
       id: "kth-run-{scenario}-a{actor}"
@@ -60,4 +71,4 @@ clips:
             scale: *scale
             clothes: {actors: [{id: 1, action: run, path: [[-4.0, 0.8], [4.0, 0.8]], body: *clothes}]}
             light: *light
-        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8]}
+        actor: *actors
