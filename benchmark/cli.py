@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 from clipformat.files import OutputFolderError, describe_os_error
@@ -51,6 +52,8 @@ def main(argv: list[str] | None = None) -> int:
     except (SpecError, OutputFolderError) as exc:
         print(f"wavebench {args.command}: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:
+        return _reader_went_away()
     except OSError as exc:
         if exc.filename is None:
             raise
@@ -62,6 +65,13 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"wavebench {args.command}: interrupted", file=sys.stderr)
         return 130
+
+
+def _reader_went_away() -> int:
+    """stdout's reader closed the pipe (`wavebench ... | head`): stop quietly, as a Unix tool
+    does, instead of a traceback; stdout goes to /dev/null so the exit-time flush cannot fail."""
+    os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+    return 141  # 128 + SIGPIPE, what a shell reports for a tool killed by the closed pipe
 
 
 if __name__ == "__main__":

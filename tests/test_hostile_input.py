@@ -335,3 +335,15 @@ def test_regress_refuses_a_hostile_baseline_in_one_line(tmp_path, capsys, conten
                         "--results", str(tmp_path / "results")])
     line = one_error_line(capsys)
     assert status == 2 and line.startswith(f"wavebench regress: {baseline}") and words in line
+
+
+def test_a_reader_that_closes_the_pipe_early_stops_the_command_quietly():
+    """`wavebench render-suite S --list | head -1`: the listing outlives its reader; the command
+    stops without a traceback, as a Unix tool does (exit 141: 128 + SIGPIPE)."""
+    listing = subprocess.Popen([sys.executable, "-m", "benchmark.cli", "render-suite", "kth-like", "--list"],
+                               cwd=api.REPO, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    first_line = listing.stdout.readline()
+    listing.stdout.close()
+    err = listing.stderr.read().decode()
+    assert listing.wait(timeout=60) == 141, err
+    assert first_line.startswith(b"kth-wave-") and "Traceback" not in err and "BrokenPipe" not in err, err
