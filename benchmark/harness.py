@@ -15,6 +15,7 @@ for them.
 """
 from __future__ import annotations
 
+import gc
 import hashlib
 import sys
 import threading
@@ -96,7 +97,9 @@ def _log(message: str) -> None:
 def load_clips(clip_dirs: list[Path]) -> list[tuple[ClipTruth, dict]]:
     """(truth, checksums) of every clip, checked; raises ClipError naming the clip and why.
     The cycle collector is paused throughout (clipcheck.paused_gc): parsed annotations and
-    truth hold no cycles, and each clip's annotations are freed by reference counting."""
+    truth hold no cycles, and each clip's annotations are freed by reference counting. The
+    objects alive at the end (the truth) are then frozen out of the collector's walks: while
+    adapter output is parsed, each full collection would walk millions of them again."""
     loaded = []
     first_folder: dict[str, Path] = {}
     with paused_gc():
@@ -110,6 +113,7 @@ def load_clips(clip_dirs: list[Path]) -> list[tuple[ClipTruth, dict]]:
                                 f"{first_folder[truth.clip_id]} and {folder}")
             first_folder[truth.clip_id] = folder
             loaded.append((truth, check.sums if check.sums is not None else compute_sums(folder)))
+    gc.freeze()  # the truth lives as long as the run: later collections need not walk its objects
     return loaded
 
 

@@ -112,7 +112,7 @@ def result_bytes(data: dict) -> bytes:
 def write_result(out_dir: Path, result: dict, raw_output: bytes | None) -> None:
     """Write one adapter's result (and raw stdout) for one clip and record both in the ledger."""
     adapter, clip_id = result["adapter"], result["clip_id"]
-    detections = gzip.compress(raw_output, mtime=0) if raw_output else None
+    detections = gzip.compress(raw_output, compresslevel=6, mtime=0) if raw_output else None  # 6: 4x faster than 9 for 4 % more bytes
     if detections is not None:
         atomic_write_bytes(detections_path(out_dir, adapter, clip_id), detections)
     else:

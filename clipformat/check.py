@@ -30,10 +30,11 @@ SUMS_SCHEMA = "wavebench-sums/1"
 ANNOTATIONS = "annotations.json"
 
 
-def sha256_file(path: Path) -> str:
-    """Plain os.open/os.read: a suite's many small frame files make per-file overhead count."""
+def sha256_file(path: Path | str, dir_fd: int | None = None) -> str:
+    """Plain os.open/os.read: a suite's many small frame files make per-file overhead count.
+    With `dir_fd`, `path` is a name inside that open folder (no path walk per file)."""
     digest = hashlib.sha256()
-    fd = os.open(path, os.O_RDONLY)
+    fd = os.open(path, os.O_RDONLY, dir_fd=dir_fd)
     try:
         while chunk := os.read(fd, 1 << 20):
             digest.update(chunk)
@@ -135,8 +136,14 @@ def _checked_structure(folder: Path) -> tuple[dict | None, str | None]:
 
 
 def compute_sums(folder: Path) -> dict[str, str]:
-    names = [ANNOTATIONS] + sorted(f"frames/{n}" for n in os.listdir(folder / "frames") if n.endswith(".png"))
-    return {name: sha256_file(folder / name) for name in names}
+    sums = {ANNOTATIONS: sha256_file(folder / ANNOTATIONS)}
+    frames_fd = os.open(folder / "frames", os.O_RDONLY | os.O_DIRECTORY)
+    try:
+        for name in sorted(n for n in os.listdir(frames_fd) if n.endswith(".png")):
+            sums[f"frames/{name}"] = sha256_file(name, dir_fd=frames_fd)
+    finally:
+        os.close(frames_fd)
+    return sums
 
 
 def recorded_sums(folder: Path) -> dict[str, str] | None:
