@@ -198,3 +198,15 @@ def test_sigterm_stops_the_run_and_the_rerun_renders_only_what_was_missing(suite
     assert len(standin.rendered_names(log)) == finished
     rerun = render(load(path), cache, workers=2)
     assert len(rerun.rendered) == 4 - finished and len(standin.rendered_names(log)) == 4
+
+
+def test_render_suite_prints_clips_per_hour_and_seconds_per_frame_of_what_it_rendered(tmp_path):
+    from benchmark.commands.render_suite import throughput
+    from suites.cache import RenderReport
+    from suites.executors import RenderResult
+    for key, frames in (("a", 300), ("b", 100)):
+        (tmp_path / key).mkdir()
+        (tmp_path / key / "COMPLETE").write_text(json.dumps({"frames": frames}))
+    done = [RenderResult(key=k, clip_id=k, ok=True, rendered=True, seconds=1.0, peak_rss_mb=1.0) for k in ("a", "b")]
+    line = throughput(RenderReport(folders=[], rendered=done, seconds=1800.0), tmp_path, workers=2)
+    assert "2 clips (400 frames) in 30.0 min with 2 worker(s): 4.0 clips/hour, 9.00 s per frame per worker" in line

@@ -7,10 +7,30 @@
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import sys
 from pathlib import Path
 
 from suites.executors import EXECUTORS
+
+
+def throughput(report, clips: Path, workers: int) -> str:
+    """Clips per hour and seconds per frame per worker of what this run rendered (wall clock
+    over the whole run, the machine's load included)."""
+    frames = sum(_frames_of(clips / result.key) for result in report.rendered if result.ok)
+    hours = report.seconds / 3600.0
+    per_frame = report.seconds * workers / frames if frames else float("nan")
+    return (f"rendered {len(report.rendered)} clips ({frames} frames) in {report.seconds / 60.0:.1f} min with "
+            f"{workers} worker(s): {len(report.rendered) / hours:.1f} clips/hour, {per_frame:.2f} s per frame "
+            f"per worker; load average {os.getloadavg()[0]:.1f} on {os.cpu_count()} cores at the end")
+
+
+def _frames_of(folder: Path) -> int:
+    try:
+        return int(json.loads((folder / "COMPLETE").read_text()).get("frames") or 0)
+    except (OSError, ValueError, AttributeError):
+        return 0
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -60,6 +80,8 @@ def run(args: argparse.Namespace) -> int:
     print(f"suite {suite.name} ({suite.hash_for(args.preset)[:16]}): {len(report.folders)} clips, "
           f"rendered {len(report.rendered)}, reused {report.reused}, {report.seconds:.1f} s; "
           f"clips in {clips_dir(args.cache_dir) if suite.kind != 'real' else 'the real-footage cache'}")
+    if report.rendered and suite.kind != "real":
+        print(throughput(report, clips_dir(args.cache_dir), args.workers))
     if formats:
         from suites.export import export_suite
         out = args.export_dir or Path("out") / suite.name
