@@ -1,15 +1,15 @@
-# KTH analogue: 6 actors x 4 scenarios x wave, walk, run = 72 clips of 20 s (24 per action;
-# the paper's Tables II, III have 100 per action). Sized to render in about an hour on two
-# cores (36,000 frames at 160x120, ~0.19 s per frame per worker); actors 1 and 2 are
-# kth-like-mini's, so its 24 clips come from the same cache entries. Half the actors stand on
-# the base's sparse ground, half on a speckled one: the two real KTH backgrounds measured
-# (bases/kth.yaml).
+# KTH analogue: 4 actors x 4 scenarios x wave, walk, run = 48 clips of 20 s (16 per action;
+# the paper's Tables II, III have 100 per action). Sized to render in under an hour on two
+# cores (24,000 frames at 160x120, ~0.19 s per frame per worker unloaded: ~40 min); actors 1
+# and 2 are kth-like-mini's, so its 24 clips come from the same cache entries. Half the actors
+# stand on the base's sparse ground, half on a speckled one: the two real KTH backgrounds
+# measured (bases/kth.yaml). More actors: add values below (each adds 12 clips, ~10 min).
 # KTH (paper Sec. IV-A): static camera, homogeneous background, 160x120 at 25 fps, four
 # scenarios: plain (s1), scale change (s2: here the camera moves between 13 and 9 m from
 # the person), other clothes (s3), light change (s4). An "actor" is a seed: it draws the
 # person's body and outfit.
 name: kth-like
-description: "KTH analogue: 6 actors (3 on sparse, 3 on speckled ground) x 4 scenarios x wave, walk, run = 72 clips of 20 s (24 per action; the paper has 100)"
+description: "KTH analogue: 4 actors (2 on sparse, 2 on speckled ground) x 4 scenarios x wave, walk, run = 48 clips of 20 s (16 per action; the paper has 100)"
 preset: final
 paper: {table: "II, III", dataset: KTH, clips_per_action: 100, detection_rate: 0.78,
         fdr_wave: 0.0, miss_rate: 0.22, fdr_walk: 0.13, fdr_run: 0.0}
@@ -30,8 +30,6 @@ definitions:
       "2": {seed: 2, world: {ground: *speckled}}
       "3": {seed: 3}
       "4": {seed: 4, world: {ground: *speckled}}
-      "5": {seed: 5}
-      "6": {seed: 6, world: {ground: *speckled}}
 clips:
   - sweep:
       scene: bases/kth.yaml
