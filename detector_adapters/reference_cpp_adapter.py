@@ -122,7 +122,7 @@ class ReferenceCppOriginal(_ReferenceCpp):
 class ReferenceCppWavebench(_ReferenceCpp):
     name = "reference_cpp_wavebench"
     preset = "wavebench"
-    version = "4"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal
+    version = "5"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected)
     uses_platform = True
     description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
                    "only moving features clustered, blurred motion image, failure checks; eps in metres "
@@ -136,15 +136,15 @@ class ReferenceCppWavebenchBase(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_base"
     uses_platform = False
     settings = ("dbscan_eps_metres=0", "parallax_height_m=0",
-                "fast_threshold=20", "upper_motion_test=false", "signal_min_frames=0")
+                "fast_threshold=20", "upper_motion_test=false", "signal_min_frames=0", "symmetry_test=false")
     description = "wavebench as it was before issue 10: no platform facts, no symmetry test"
 
 
 class ReferenceCppWavebenchSymmetry(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_symmetry"
-    settings = ("symmetry_test=true",)
-    description = ("wavebench plus the left/right symmetry test: alternating (boxing-like) motion "
-                   "rejected, at a cost in waves found")
+    settings = ("symmetry_max_depression_deg=90", "symmetry_min_correlation=0.7")
+    description = ("wavebench with the left/right symmetry test on every view (issue 10's row, at its 0.7): "
+                   "alternating (boxing-like) motion rejected, at a cost in aerial waves found")
 
 
 class ReferenceCppWavebenchNoEpsMetres(ReferenceCppWavebench):
@@ -165,6 +165,13 @@ class ReferenceCppWavebenchNoUpperMotion(ReferenceCppWavebench):
     settings = ("upper_motion_test=false",)
     description = ("wavebench, ablation: no upper-motion test (a periodic track need not have its "
                    "motion in its box's upper half)")
+
+
+class ReferenceCppWavebenchNoSymmetry(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_no_symmetry"
+    settings = ("symmetry_test=false",)
+    description = ("wavebench, ablation: no left/right symmetry test on level views (KTH boxing "
+                   "reported as the signal)")
 
 
 class ReferenceCppWavebenchNoMinFrames(ReferenceCppWavebench):

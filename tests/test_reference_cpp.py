@@ -109,7 +109,9 @@ def test_paper_and_original_find_the_waver_periodic_at_twice_its_rate(binary, cl
 
 
 def test_translating_figure_is_periodic_but_not_stationary(binary, clips):
-    late = detect(binary, clips["walk"], *TUNED)[WINDOW + 10:]
+    # symmetry_test=false: without platform facts wavebench's symmetry test applies, and the
+    # translating figure's box halves do not correlate (this test is about stationarity)
+    late = detect(binary, clips["walk"], *TUNED, "--set", "symmetry_test=false")[WINDOW + 10:]
     assert not any(signal_tracks(r) for r in late)
     on_figure = [t for r in late for t in r["tracks"]
                  if t["periodic"] and centre_inside(t, figure_box(WALK, r["frame"] / FPS))]
@@ -128,8 +130,9 @@ def test_ablation_without_stationarity_accepts_the_walker(binary, clips):
     assert ReferenceCppNoStationarity().command(clips["walk"], FPS)[-2:] == ["--set", "stationarity_test=false"]
     # signal_min_frames=0: the walker's periodic stretches have gaps, and each new stretch would
     # wait 10 frames (test_signal_min_frames_delays_each_signal_run); this test is about stationarity
+    # symmetry_test=false: as in test_translating_figure_is_periodic_but_not_stationary
     late = detect(binary, clips["walk"], *TUNED, "--set", "stationarity_test=false",
-                  "--set", "signal_min_frames=0")[WINDOW + 10:]
+                  "--set", "signal_min_frames=0", "--set", "symmetry_test=false")[WINDOW + 10:]
     assert sum(bool(signal_tracks(r)) for r in late) >= 0.9 * len(late)
 
 

@@ -102,7 +102,8 @@ TrackReport GestureClassifier::classify(const Track& track, const Box& box, cons
     const bool band = in_band(p.frequency_hz);
     r.periodic = band && p.p_value < params_.significance_alpha;
     r.score = band ? 1.0 - p.p_value : 0.0;
-    if (params_.symmetry_test) {
+    const bool level_view = !facts.pitch_deg || -*facts.pitch_deg <= params_.symmetry_max_depression_deg;
+    if (params_.symmetry_test && level_view) {
         r.symmetry = correlation(track.left, track.right);
         if (*r.symmetry < params_.symmetry_min_correlation) r.periodic = false;  // periodic, not the signal
     }

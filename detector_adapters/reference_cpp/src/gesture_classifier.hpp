@@ -30,6 +30,7 @@ struct TrackReport {
 // What the platform facts say about the frame being classified (empty: nothing).
 struct FrameFacts {
     std::optional<double> altitude_m;
+    std::optional<double> pitch_deg;  // gimbal pitch, negative looking down
 };
 
 class GestureClassifier {

@@ -153,6 +153,8 @@ void Params::validate(const string& where) const {
     require(parallax_height_m >= 0, where, "parallax_height_m", "must be >= 0 (0 = off)");
     require(symmetry_min_correlation >= -1 && symmetry_min_correlation <= 1, where, "symmetry_min_correlation",
             "must be in [-1, 1]");
+    require(symmetry_max_depression_deg >= 0 && symmetry_max_depression_deg <= 90, where,
+            "symmetry_max_depression_deg", "must be in [0, 90]");
     require(upper_motion_min_fraction >= 0 && upper_motion_min_fraction <= 1, where, "upper_motion_min_fraction",
             "must be in [0, 1]");
     require(signal_min_frames >= 0, where, "signal_min_frames", "must be >= 0 (0 = off)");

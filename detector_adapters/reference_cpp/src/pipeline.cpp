@@ -124,7 +124,10 @@ FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
 
     FrameFacts facts;
     double altitude = 0, pitch = 0;
-    if (platform_.telemetry_at(index, altitude, pitch)) facts.altitude_m = altitude;
+    if (platform_.telemetry_at(index, altitude, pitch)) {
+        facts.altitude_m = altitude;
+        facts.pitch_deg = pitch;
+    }
     classifier_.begin_frame();
     for (const auto& track : tracks_.tracks())
         out.tracks.push_back(classifier_.classify(track, tracks_.box_of(track), ring_, facts));

@@ -4,7 +4,7 @@
 // (closed forms), the homography chain (composition and LMedS estimation with outliers),
 // the box tests before inflation, the motion sum's saturation, the FAST threshold, the
 // window length, the Kalman step after skipped frames, the track timeout, the library's corner order, LK matches outside the
-// frame, integer boxes, which observations start tracks, and the presets. Exit status 0 = all passed.
+// frame, integer boxes, which observations start tracks, the symmetry test on level views, and the presets. Exit status 0 = all passed.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +21,7 @@
 #include "ego_motion.hpp"
 #include "feature_tracker.hpp"
 #include "geometry.hpp"
+#include "gesture_classifier.hpp"
 #include "hungarian.hpp"
 #include "motion_image.hpp"
 #include "params.hpp"
@@ -539,6 +540,54 @@ void test_new_tracks_outside_gate() {
     }
 }
 
+// The left/right symmetry test on a synthetic track: a 1 Hz mean-motion signal over a full
+// 4 s window at 25 fps, still (identity homographies, constant centre). Halves in phase
+// (both arms together): correlation 1, the signal. Halves in antiphase (boxing's alternation):
+// -1, rejected with the reason, but only on a level view (no pitch, or <= 30 degrees down).
+void test_symmetry_on_level_views() {
+    Params p;
+    apply_preset(p, "wavebench");
+    p.signal_min_frames = 0;
+    const double fps = 25;
+    const int n = 100;
+    HomographyRing ring(n);
+    Track together, apart;
+    for (int i = 0; i < n; ++i) {
+        ring.push(cv::Matx33d::eye());
+        const double s = 10 + 5 * std::sin(2 * CV_PI * 1.0 * i / fps);
+        const double a = 10 - 5 * std::sin(2 * CV_PI * 1.0 * i / fps);
+        for (Track* t : {&together, &apart}) {
+            t->signal.push_back(s);
+            t->centres.push_back({50, 50});
+            t->left.push_back(s);
+        }
+        together.right.push_back(s);
+        apart.right.push_back(a);
+    }
+    GestureClassifier c(p, fps, n, false);
+    const Box box{40, 30, 60, 70};
+    const TrackReport in_phase = c.classify(together, box, ring);
+    check(in_phase.periodic && in_phase.symmetry && std::abs(*in_phase.symmetry - 1) < 1e-9 &&
+              in_phase.rejected && in_phase.rejected->empty(),
+          "symmetry: halves in phase -> correlation 1, the signal");
+    const TrackReport ground = c.classify(apart, box, ring);
+    check(!ground.periodic && ground.symmetry && std::abs(*ground.symmetry + 1) < 1e-9 && ground.rejected &&
+              ground.rejected->find("left/right motion correlation -1.00 < 0.60") != std::string::npos,
+          "symmetry: halves in antiphase, no facts -> rejected with the reason");
+    FrameFacts level, steep;
+    level.altitude_m = 3;
+    level.pitch_deg = -12;
+    steep.altitude_m = 10;
+    steep.pitch_deg = -55;
+    p.upper_motion_test = false;  // the synthetic track has no upper/lower series
+    check(!c.classify(apart, box, ring, level).periodic, "symmetry: 12 degrees down is a level view, rejected");
+    const TrackReport aerial = c.classify(apart, box, ring, steep);
+    check(aerial.periodic && !aerial.symmetry && aerial.rejected && aerial.rejected->empty(),
+          "symmetry: 55 degrees down, no test, no field");
+    p.symmetry_max_depression_deg = 90;
+    check(!c.classify(apart, box, ring, steep).periodic, "symmetry: max depression 90 -> tested on every view");
+}
+
 void test_presets() {
     Params p;
     apply_preset(p, "original_pelican");
@@ -577,6 +626,7 @@ int main() {
     test_lk_keep_outside();
     test_integer_geometry();
     test_new_tracks_outside_gate();
+    test_symmetry_on_level_views();
     test_presets();
     std::printf("%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
