@@ -5,6 +5,7 @@ import sys
 import textwrap
 import time
 from importlib.metadata import EntryPoint
+from pathlib import Path
 
 import pytest
 
@@ -13,6 +14,8 @@ from benchmark.results import load_clip_results
 from detector_adapters.registry import GROUP, AdapterError, Registry, load_registration
 from generator.spec_errors import SpecError
 from handmade_clips import Figure, write_clip
+
+REPO = Path(__file__).resolve().parents[1]
 
 FPS = 15.0
 
@@ -267,3 +270,27 @@ def test_a_corrupt_frame_is_skipped_and_counted_not_a_crash(tmp_path, clip_folde
     assert record.ok and record.stdout_lines == 20
     assert record.detections.warnings == {"skipped_frames": 1}
     assert record.detections.total_ms[5] is None and record.detections.total_ms[6] is not None
+
+
+def test_every_shipped_adapter_class_is_registered_under_its_name():
+    """A new adapter row is one class plus its pyproject entry point; a class without one
+    never reaches `--adapters all` (an ablation row was once left out that way)."""
+    import importlib
+    import inspect
+    import pkgutil
+    import tomllib
+
+    import detector_adapters
+    from detector_adapters.base import Adapter
+    project = tomllib.loads((REPO / "pyproject.toml").read_text())
+    registered = project["project"]["entry-points"][GROUP]
+    shipped = {}
+    for module_info in pkgutil.walk_packages(detector_adapters.__path__, "detector_adapters."):
+        try:
+            module = importlib.import_module(module_info.name)
+        except ImportError:  # an adapter's own environment (e.g. mediapipe) is not ours
+            continue
+        for _, cls in inspect.getmembers(module, inspect.isclass):
+            if issubclass(cls, Adapter) and cls.__module__ == module.__name__ and vars(cls).get("name"):
+                shipped[cls.name] = f"{cls.__module__}:{cls.__qualname__}"
+    assert shipped and {n: registered.get(n) for n in shipped} == shipped
