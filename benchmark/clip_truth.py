@@ -5,8 +5,6 @@ format. Camera centres are in the world frame, metres: `C = -R_wc^T t_wc`.
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -17,6 +15,7 @@ import numpy as np
 
 from detector_adapters.signalling import SIGNAL_ACTION, is_signalling
 
+from clipformat.check import ClipFolderError, read_annotations, read_complete
 from clipformat.names import SAFE_NAME
 
 CONDITION_KEYS = ("altitude_m", "light", "shake", "distractors")
@@ -109,34 +108,25 @@ def _in_image(xy, width: float, height: float) -> tuple:
 
 
 def check_complete(clip_dir: Path) -> dict:
-    """The clip's COMPLETE marker, checked against annotations.json; raises ClipError."""
-    marker = clip_dir / "COMPLETE"
-    if not marker.is_file():
-        raise ClipError(f"{clip_dir}: no COMPLETE marker; an unfinished clip is never used")
+    """The clip's COMPLETE marker (clipformat.check.read_complete); raises ClipError."""
     try:
-        complete = json.loads(marker.read_text())
-    except json.JSONDecodeError as exc:
-        raise ClipError(f"{marker}: not valid JSON ({exc.msg}, line {exc.lineno})") from None
-    return complete
+        return read_complete(clip_dir)
+    except ClipFolderError as exc:
+        raise ClipError(str(exc)) from None
+
+
+def checked_annotations(clip_dir: Path) -> dict:
+    """annotations.json checked against COMPLETE (clipformat.check.read_annotations); raises ClipError."""
+    try:
+        return read_annotations(clip_dir)
+    except ClipFolderError as exc:
+        raise ClipError(str(exc)) from None
 
 
 def load_clip(clip_dir: str | Path) -> ClipTruth:
     """Load and check one clip folder; raises ClipError naming the file and key at fault."""
     clip_dir = Path(clip_dir)
-    complete = check_complete(clip_dir)
-    ann_path = clip_dir / "annotations.json"
-    try:
-        raw_bytes = ann_path.read_bytes()
-    except FileNotFoundError:
-        raise ClipError(f"{ann_path}: missing") from None
-    expected = complete.get("annotations_sha256")
-    if expected and hashlib.sha256(raw_bytes).hexdigest() != expected:
-        raise ClipError(f"{ann_path}: does not match the sha256 in {clip_dir / 'COMPLETE'}")
-    try:
-        ann = json.loads(raw_bytes)
-    except json.JSONDecodeError as exc:
-        raise ClipError(f"{ann_path}:{exc.lineno}: not valid JSON ({exc.msg})") from None
-    return truth_from_annotations(ann, clip_dir)
+    return truth_from_annotations(checked_annotations(clip_dir), clip_dir)
 
 
 def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:

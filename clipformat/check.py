@@ -1,9 +1,12 @@
 """Checking a clip folder before it is reused or scored, and the checksums of its files.
 
-`clip_problem` says why a folder with COMPLETE cannot be used as it is: COMPLETE or
-annotations.json unreadable, annotations.json not the one COMPLETE names (sha256), not
-JSON, or its `num_frames` not what COMPLETE says; frames/ not exactly 000000.png up to
-num_frames - 1; a file that differs from the checksums recorded for the folder.
+A folder without COMPLETE is an unfinished clip and is never used (``is_complete``).
+``read_annotations`` reads a finished clip's annotations.json after the checks of COMPLETE
+and of the annotations themselves, raising ``ClipFolderError``: COMPLETE or annotations.json
+unreadable, annotations.json not the one COMPLETE names (sha256), not JSON, of another
+`format` than FORMAT, or its `num_frames` not what COMPLETE says. `clip_problem` adds the
+folder's checks to those: frames/ not exactly 000000.png up to num_frames - 1; a file that
+differs from the checksums recorded for the folder.
 
 Checksums ("sums": {"annotations.json": sha256, "frames/000000.png": sha256, ...}) are
 recorded next to the folder, in `<folder>.sums.json` (a harness file: the generator's
@@ -25,9 +28,19 @@ import orjson
 
 from .files import atomic_write_json
 
+FORMAT = "wavebench-clip/1"  # annotations.json `format`: the one this package reads and writes
 SUMS_SUFFIX = ".sums.json"
 SUMS_SCHEMA = "wavebench-sums/1"
 ANNOTATIONS = "annotations.json"
+COMPLETE = "COMPLETE"
+
+
+class ClipFolderError(ValueError):
+    """A clip folder that cannot be read: `folder` and `problem`, what is wrong with it."""
+
+    def __init__(self, folder: Path, problem: str):
+        self.folder, self.problem = folder, problem
+        super().__init__(f"{folder}: {problem}")
 
 
 def sha256_file(path: Path | str, dir_fd: int | None = None) -> str:
@@ -102,7 +115,10 @@ def _annotations_problem(folder: Path, complete: dict) -> tuple[dict | None, str
     annotations, why = _parse_json(data, ANNOTATIONS)
     if why:
         return None, why
-    num_frames = annotations.get("num_frames") if isinstance(annotations, dict) else None
+    if not isinstance(annotations, dict) or annotations.get("format") != FORMAT:
+        found = annotations.get("format") if isinstance(annotations, dict) else None
+        return None, f"{ANNOTATIONS}: key 'format' is {found!r}, not {FORMAT!r} (a format this reader does not know)"
+    num_frames = annotations.get("num_frames")
     if not isinstance(num_frames, int) or isinstance(num_frames, bool) or num_frames < 1:
         return None, f"{ANNOTATIONS}: key 'num_frames' is not a positive integer"
     if complete.get("frames") not in (None, num_frames):
@@ -123,14 +139,48 @@ def _frames_problem(folder: Path, num_frames: int) -> str | None:
     return None
 
 
-def _checked_structure(folder: Path) -> tuple[dict | None, str | None]:
-    """(the parsed annotations, None) for a whole clip, else (None, why not)."""
-    complete, why = _read_json(folder / "COMPLETE", "COMPLETE")
+def is_complete(folder: Path) -> bool:
+    """Whether the clip was finished; only clip_problem or read_annotations say it is whole."""
+    return (folder / COMPLETE).is_file()
+
+
+def _complete_problem(folder: Path) -> tuple[dict | None, str | None]:
+    """(COMPLETE's content, None), else (None, why not)."""
+    if not is_complete(folder):
+        return None, "no COMPLETE marker; an unfinished clip is never used"
+    complete, why = _read_json(folder / COMPLETE, COMPLETE)
     if why:
         return None, why
     if not isinstance(complete, dict):
         return None, "COMPLETE is not a JSON object"
-    annotations, why = _annotations_problem(folder, complete)
+    return complete, None
+
+
+def read_complete(folder: Path) -> dict:
+    """COMPLETE's content (frames, annotations_sha256); raises ClipFolderError."""
+    complete, why = _complete_problem(folder)
+    if why:
+        raise ClipFolderError(folder, why)
+    return complete
+
+
+def _checked_annotations(folder: Path) -> tuple[dict | None, str | None]:
+    complete, why = _complete_problem(folder)
+    return (None, why) if why else _annotations_problem(folder, complete)
+
+
+def read_annotations(folder: Path) -> dict:
+    """The parsed annotations.json of a finished clip, checked against COMPLETE (module
+    docstring); raises ClipFolderError. The frames are not looked at: clip_problem does that."""
+    annotations, why = _checked_annotations(folder)
+    if why:
+        raise ClipFolderError(folder, why)
+    return annotations
+
+
+def _checked_structure(folder: Path) -> tuple[dict | None, str | None]:
+    """(the parsed annotations, None) for a whole clip, else (None, why not)."""
+    annotations, why = _checked_annotations(folder)
     why = why or _frames_problem(folder, annotations["num_frames"])
     return (None, why) if why else (annotations, None)
 

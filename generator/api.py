@@ -16,6 +16,7 @@ import sys
 from collections import deque
 from pathlib import Path
 
+from clipformat.check import is_complete
 from generator import clip
 from generator.spec import merge, resolve_scene as _resolve
 from generator.spec_errors import SpecError
@@ -41,7 +42,7 @@ def _cli_overrides(preset: str | None, frames: tuple | None, overrides: dict | N
 
 
 def _check_out_dir(out_dir: Path) -> None:
-    if out_dir.exists() and not (clip.is_complete(out_dir) or (out_dir.is_dir() and not any(out_dir.iterdir()))):
+    if out_dir.exists() and not (is_complete(out_dir) or (out_dir.is_dir() and not any(out_dir.iterdir()))):
         raise SpecError(str(out_dir), None, "--out", "exists and is not a clip folder (no COMPLETE); "
                         "refusing to replace it")
 

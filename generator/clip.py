@@ -1,15 +1,15 @@
-"""The clip folder (docs/dataset-format.md): resumable partial folders, annotations, COMPLETE.
+"""The clip folder (docs/dataset-format.md): resumable partial folders, annotations, the finish.
 
 Plain Python. A clip is rendered into `<clip>.partial/`; the worker fills frames/, exr/
-and gt/ (per-frame ground truth); ``finish_clip`` assembles annotations.json (adding each
-frame's ground-plane homography to the previous frame), the preview video and COMPLETE,
-then renames the folder to `<clip>/`. While a clip folder is written, its writer holds
+and gt/ (per-frame ground truth); ``finish_clip`` assembles the annotations (adding each
+frame's ground-plane homography to the previous frame) and writes the preview video, then
+hands the folder to clipformat.writer, which writes annotations.json and COMPLETE and
+renames the folder to `<clip>/`. While a clip folder is written, its writer holds
 `<clip>.lock` (``out_lock``), so two renders never write one folder at once.
 """
 from __future__ import annotations
 
 import fcntl
-import hashlib
 import json
 import os
 import shutil
@@ -21,12 +21,13 @@ import cv2
 import numpy as np
 import yaml
 
+from clipformat.check import FORMAT, is_complete
+from clipformat.writer import finish_clip_folder, partial_dir
 from generator import source_version
 from generator.camera import homography_to_prev
 from generator.spec import flight_conditions
 from generator.world import world_ground_truth
 
-FORMAT = "wavebench-clip/1"
 EXR_CHANNELS = {"depth": "Depth.V", "instance_id": "IndexOB.V"}
 _held_locks = threading.local()  # .files: (st_dev, st_ino) of the lock files this thread holds
 
@@ -37,10 +38,6 @@ class FolderBusy(RuntimeError):
 
 def frame_name(index: int) -> str:
     return f"{index:06d}"
-
-
-def partial_dir(out_dir: Path) -> Path:
-    return out_dir.with_name(out_dir.name + ".partial")
 
 
 @contextmanager
@@ -72,10 +69,6 @@ def out_lock(out_dir: Path, wait: bool = True):
 
 def dump_spec(spec: dict) -> str:
     return yaml.safe_dump(spec, sort_keys=False, default_flow_style=None, width=100)
-
-
-def is_complete(clip: Path) -> bool:
-    return (clip / "COMPLETE").is_file()
 
 
 def prepare_partial(out_dir: Path, spec: dict) -> Path:
@@ -141,17 +134,8 @@ def write_preview(partial: Path, count: int, fps: float) -> None:
 
 
 def finish_clip(partial: Path, out_dir: Path, spec: dict) -> Path:
+    """The preview, then annotations.json and COMPLETE; the worker's gt/ and render.log go."""
     annotations = assemble_annotations(partial, spec)
-    text = json.dumps(annotations, indent=1)
-    (partial / "annotations.json").write_text(text)
     if spec["render"]["preview"]:
         write_preview(partial, annotations["num_frames"], spec["camera"]["fps"])
-    shutil.rmtree(partial / "gt")
-    (partial / "render.log").unlink(missing_ok=True)
-    marker = {"frames": annotations["num_frames"],
-              "annotations_sha256": hashlib.sha256(text.encode()).hexdigest()}
-    (partial / "COMPLETE").write_text(json.dumps(marker) + "\n")
-    if out_dir.exists():
-        shutil.rmtree(out_dir)
-    os.replace(partial, out_dir)
-    return out_dir
+    return finish_clip_folder(partial, out_dir, annotations, scratch=("gt", "render.log"))

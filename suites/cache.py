@@ -23,8 +23,8 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from clipformat.check import checked_sums, clip_problem, sums_path
-from suites.executors import DEFAULT_RENDERER, RenderJob, RenderResult, is_complete, key_lock, run_jobs
+from clipformat.check import checked_sums, clip_problem, is_complete, sums_path
+from suites.executors import DEFAULT_RENDERER, RenderJob, RenderResult, key_lock, run_jobs
 from suites.loader import Suite, SuiteClip
 from generator.api import RenderError
 

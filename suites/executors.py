@@ -37,6 +37,8 @@ from typing import Callable, Iterable
 
 from tqdm import tqdm
 
+from clipformat.check import is_complete
+from clipformat.writer import partial_dir
 from generator.clip import out_lock
 
 DEFAULT_RENDERER = "generator.api:render_scene"
@@ -68,14 +70,6 @@ class RenderResult:
     peak_rss_mb: float  # peak resident memory of the largest process that rendered the clip
     error: str = ""
     archive: bytes | None = None  # the clip folder as tar, when rendered off the driver's disk
-
-
-def is_complete(folder: Path) -> bool:
-    return (folder / "COMPLETE").is_file()
-
-
-def partial_dir(out_dir: Path) -> Path:
-    return out_dir.with_name(out_dir.name + ".partial")
 
 
 def key_lock(out_dir: Path):

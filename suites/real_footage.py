@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import csv
 import hashlib
-import json
-import os
 import shutil
 from pathlib import Path
 
 import cv2
 
+from clipformat.check import FORMAT as CLIP_FORMAT, is_complete
+from clipformat.writer import finish_clip_folder, partial_dir
 from suites.export.ava import ACTIONS
 from suites.model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions
 from generator import assets
@@ -155,15 +155,15 @@ def ensure_converted(suite: Suite, cache_dir: Path | None = None) -> list[Path]:
     folders = []
     for clip in suite.clips:
         folder = root / clip.key(None, suite.versions)
-        if not (folder / "COMPLETE").is_file():
+        if not is_complete(folder):
             convert_video(clip, folder)
         folders.append(folder)
     return folders
 
 
 def convert_video(clip: SuiteClip, out_dir: Path) -> Path:
-    """Frames as PNG and annotations.json in <out>.partial, COMPLETE last, then the rename."""
-    partial = out_dir.with_name(out_dir.name + ".partial")
+    """Frames as PNG in <out>.partial, then clipformat's finish (annotations.json, COMPLETE, the rename)."""
+    partial = partial_dir(out_dir)
     if partial.exists():
         shutil.rmtree(partial)
     (partial / "frames").mkdir(parents=True)
@@ -184,14 +184,7 @@ def convert_video(clip: SuiteClip, out_dir: Path) -> Path:
     capture.release()
     if count == 0:
         raise SpecError(str(clip.scene), None, "video", "no frame could be decoded")
-    text = json.dumps(real_annotations(clip, float(fps), count, size), indent=1)
-    (partial / "annotations.json").write_text(text)
-    (partial / "COMPLETE").write_text(json.dumps(
-        {"frames": count, "annotations_sha256": hashlib.sha256(text.encode()).hexdigest()}) + "\n")
-    if out_dir.exists():
-        shutil.rmtree(out_dir)
-    os.replace(partial, out_dir)
-    return out_dir
+    return finish_clip_folder(partial, out_dir, real_annotations(clip, float(fps), count, size))
 
 
 def real_annotations(clip: SuiteClip, fps: float, count: int, size: tuple) -> dict:
@@ -211,7 +204,7 @@ def real_annotations(clip: SuiteClip, fps: float, count: int, size: tuple) -> di
                        "persons": [_person(row, active) for row in per_frame.get(index, [])]})
     coverage = "none" if not boxes else "all" if len(per_frame) == count else "partial"
     return {
-        "format": "wavebench-clip/1", "clip_id": clip.id, "seed": None, "fps": fps,
+        "format": CLIP_FORMAT, "clip_id": clip.id, "seed": None, "fps": fps,
         "width": size[0], "height": size[1], "num_frames": count,
         "generator_version": CONVERTER_VERSION, "blender_version": "none",
         "conditions": spec["conditions"],

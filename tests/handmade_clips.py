@@ -7,14 +7,15 @@ is exact. The camera looks straight down (R_wc = diag(1, -1, -1)) from `altitude
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
 import numpy as np
+
+from clipformat.check import FORMAT
+from clipformat.writer import seal_clip_folder
 
 
 @dataclass
@@ -108,7 +109,7 @@ def write_clip(root: Path, clip_id: str, figures: list[Figure], *, num_frames: i
         if frame_leg is not None:  # per-frame flight state, as the generator writes it
             frames[-1]["flight"] = {"position_m": centre.tolist(), "leg": frame_leg(index), "hovering": False}
     annotations = {
-        "format": "wavebench-clip/1", "clip_id": clip_id, "seed": seed, "fps": fps,
+        "format": FORMAT, "clip_id": clip_id, "seed": seed, "fps": fps,
         "width": width, "height": height, "num_frames": num_frames,
         "generator_version": "test-0", "blender_version": "none",
         "conditions": conditions or {"altitude_m": altitude_m, "light": "sunny", "shake": "none", "distractors": "none"},
@@ -117,9 +118,7 @@ def write_clip(root: Path, clip_id: str, figures: list[Figure], *, num_frames: i
     }
     if flight_legs is not None:
         annotations["flight"] = {"legs": [{"start_frame": s} for s in flight_legs]}
-    data = json.dumps(annotations).encode()
-    (clip / "annotations.json").write_bytes(data)
-    (clip / "COMPLETE").write_text(json.dumps({"frames": num_frames, "annotations_sha256": hashlib.sha256(data).hexdigest()}))
+    seal_clip_folder(clip, annotations)
     return clip
 
 

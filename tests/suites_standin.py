@@ -6,14 +6,15 @@ tests marked as such in test_executors.py.
 """
 from __future__ import annotations
 
-import hashlib
-import json
 import time
 from pathlib import Path
 
 import cv2
 import numpy as np
 import yaml
+
+from clipformat.check import FORMAT
+from clipformat.writer import finish_clip_folder, partial_dir
 
 def resolve_scene(scene_path, overrides=None) -> dict:
     spec = yaml.safe_load(Path(scene_path).read_text())
@@ -35,7 +36,7 @@ def render_scene(scene_path, out_dir, preset=None, overrides=None) -> Path:
     if spec.get("fail"):
         raise RuntimeError(f"stand-in asked to fail for {spec.get('name')}")
     out_dir = Path(out_dir)
-    partial = out_dir.with_name(out_dir.name + ".partial")
+    partial = partial_dir(out_dir)
     (partial / "frames").mkdir(parents=True, exist_ok=True)
     count = spec["num_frames"]
     value = int(spec.get("brightness", 100))
@@ -44,28 +45,23 @@ def render_scene(scene_path, out_dir, preset=None, overrides=None) -> Path:
         cv2.imwrite(str(partial / "frames" / f"{index:06d}.png"), image)
         time.sleep(float(spec.get("seconds_per_frame", 0.0)))
     (partial / "scene.resolved.yaml").write_text(yaml.safe_dump(spec))
-    annotations = write_annotations(partial, spec, count, preset)
-    digest = hashlib.sha256(annotations.encode()).hexdigest()
-    (partial / "COMPLETE").write_text(json.dumps({"frames": count, "annotations_sha256": digest}))
-    partial.rename(out_dir)
+    finish_clip_folder(partial, out_dir, clip_annotations(spec, count, preset))
     if spec.get("render_log"):  # tests count renders here
         with open(spec["render_log"], "a") as handle:
             handle.write(f"{spec.get('name')} {preset}\n")
     return out_dir
 
 
-def write_annotations(folder: Path, spec: dict, count: int, preset) -> str:
+def clip_annotations(spec: dict, count: int, preset) -> dict:
     persons = [{"id": 1, "action": spec.get("action", "wave_both"),
                 "box_visible": [2.0, 3.0, 8.0, 11.0], "box_amodal": [2.0, 3.0, 8.0, 11.0],
                 "box_upper": [2.0, 3.0, 8.0, 7.0], "hands": [], "visible_fraction": 1.0,
                 "gesture_active": True, "gesture_rate_hz": 1.2}]
     frames = [{"index": i, "time_s": i / 10.0, "camera": {}, "H_to_prev": None, "persons": persons}
               for i in range(count)]
-    text = json.dumps({"format": "wavebench-clip/1", "clip_id": spec.get("name"), "seed": 1, "fps": 10.0,
-                       "width": 16, "height": 12, "num_frames": count, "preset": preset,
-                       "conditions": {"altitude_m": spec.get("altitude_m")}, "frames": frames})
-    (folder / "annotations.json").write_text(text)
-    return text
+    return {"format": FORMAT, "clip_id": spec.get("name"), "seed": 1, "fps": 10.0,
+            "width": 16, "height": 12, "num_frames": count, "preset": preset,
+            "conditions": {"altitude_m": spec.get("altitude_m")}, "frames": frames}
 
 
 def rendered_names(log: Path) -> list[str]:

@@ -208,7 +208,8 @@ def test_resolved_spec_names_the_generator_source_that_renders_it():
 
 
 def copied_generator_version(root: Path) -> str:
-    """source_version() of a copy of generator/ at root (its digest covers that copy's source)."""
+    """source_version() of a copy of generator/ at root (its digest covers that copy's source
+    and the clipformat/ next to it)."""
     import importlib.util
     spec = importlib.util.spec_from_file_location("generator_copy", root / "__init__.py")
     module = importlib.util.module_from_spec(spec)
@@ -216,12 +217,14 @@ def copied_generator_version(root: Path) -> str:
     return module.source_version()
 
 
-def test_the_source_digest_changes_with_the_generator_source_and_only_then(tmp_path):
+@pytest.mark.parametrize("changed", ["generator/spec.py", "clipformat/writer.py"])
+def test_the_source_digest_changes_with_the_source_that_shapes_a_clip_and_only_then(tmp_path, changed):
     import shutil
     from generator import source_version
+    for package in ("generator", "clipformat"):
+        shutil.copytree(REPO / package, tmp_path / package, ignore=shutil.ignore_patterns("__pycache__"))
     copy = tmp_path / "generator"
-    shutil.copytree(REPO / "generator", copy, ignore=shutil.ignore_patterns("__pycache__"))
     assert copied_generator_version(copy) == source_version()  # the same source, the same digest
-    with open(copy / "spec.py", "a") as handle:
+    with open(tmp_path / changed, "a") as handle:
         handle.write("\n# one more line\n")
     assert copied_generator_version(copy) != source_version()

@@ -2,7 +2,6 @@
 video; each frame scaled to the common width, with its regions."""
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import cv2
@@ -10,7 +9,7 @@ import numpy as np
 
 from generator.spec_errors import SpecError, load_yaml
 
-from ..clip_truth import ClipError, check_complete
+from ..clip_truth import ClipError, checked_annotations
 from . import regions as rg
 from .regions_file import RegionsFile, load_regions
 
@@ -135,14 +134,7 @@ class ClipSource(Source):
 
     def __init__(self, path: Path, regions_file):
         super().__init__(path, regions_file)
-        check_complete(path)
-        ann_path = path / "annotations.json"
-        try:
-            self.ann = json.loads(ann_path.read_text())
-        except FileNotFoundError:
-            raise ClipError(f"{ann_path}: missing") from None
-        except json.JSONDecodeError as exc:
-            raise ClipError(f"{ann_path}:{exc.lineno}: not valid JSON ({exc.msg})") from None
+        self.ann = checked_annotations(path)
         self.name = str(self.ann.get("clip_id") or path.name)
         self.records = self.ann.get("frames") or []
         if not self.records:

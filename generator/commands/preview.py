@@ -7,12 +7,12 @@ gesture is under way). Writes PNG stills (default: 6 evenly spaced frames) or pr
 """
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import cv2
 import numpy as np
 
+from clipformat.check import ClipFolderError, read_annotations
 from generator.spec_errors import SpecError
 
 GREY, YELLOW, RED, WHITE = (160, 160, 160), (0, 220, 255), (40, 40, 255), (255, 255, 255)
@@ -66,9 +66,10 @@ def draw_frame(img: np.ndarray, frame: dict, scale: float) -> np.ndarray:
 
 
 def load_clip(clip: Path) -> dict:
-    if not (clip / "COMPLETE").is_file():
-        raise SpecError(str(clip), None, "CLIP", "not a finished clip folder (no COMPLETE)")
-    return json.loads((clip / "annotations.json").read_text())
+    try:
+        return read_annotations(clip)
+    except ClipFolderError as exc:
+        raise SpecError(str(clip), None, "CLIP", exc.problem) from None
 
 
 def run(args) -> int:

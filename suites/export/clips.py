@@ -1,10 +1,10 @@
 """Reading finished clip folders for export (docs/dataset-format.md)."""
 from __future__ import annotations
 
-import hashlib
-import json
 from dataclasses import dataclass
 from pathlib import Path
+
+from clipformat.check import ClipFolderError, read_annotations
 
 
 class ExportError(ValueError):
@@ -33,14 +33,10 @@ class ExportClip:
 
 def read_clip(clip_id: str, folder: Path) -> ExportClip:
     folder = Path(folder)
-    marker = folder / "COMPLETE"
-    if not marker.is_file():
-        raise ExportError(f"{folder}: no COMPLETE marker; an unfinished clip is never exported")
-    raw = (folder / "annotations.json").read_bytes()
-    expected = json.loads(marker.read_text()).get("annotations_sha256")
-    if expected and hashlib.sha256(raw).hexdigest() != expected:
-        raise ExportError(f"{folder / 'annotations.json'}: does not match the sha256 in {marker}")
-    annotations = json.loads(raw)
+    try:
+        annotations = read_annotations(folder)
+    except ClipFolderError as exc:
+        raise ExportError(str(exc)) from None
     for key in ("fps", "width", "height", "frames"):
         if key not in annotations:
             raise ExportError(f"{folder / 'annotations.json'}: key '{key}' missing")
