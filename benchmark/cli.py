@@ -13,7 +13,7 @@ import sys
 
 from clipformat.files import OutputFolderError, describe_os_error
 from generator.api import RenderError
-from generator.spec_errors import SpecError
+from clipformat.yaml_loader import SpecError
 
 SUBCOMMANDS = {
     "render": ("generator.commands.render", "render a scene YAML into a clip folder"),

@@ -19,7 +19,7 @@ import sys
 from pathlib import Path
 
 from benchmark.results import load_clip_results
-from generator.spec_errors import load_yaml
+from clipformat.yaml_loader import load_yaml
 from suites.loader import suite_path
 
 DEFAULT_SUITES = ("kth-like-mini", "arg-like-mini", "uav-trials-mini")

@@ -19,7 +19,7 @@ import shlex
 from dataclasses import dataclass
 from pathlib import Path
 
-from generator.spec_errors import SpecError, load_yaml
+from clipformat.yaml_loader import SpecError, load_yaml
 
 from .base import Adapter
 

@@ -19,7 +19,7 @@ from pathlib import Path
 from clipformat.check import is_complete
 from generator import clip
 from generator.spec import merge, resolve_scene as _resolve
-from generator.spec_errors import SpecError
+from clipformat.yaml_loader import SpecError
 
 REPO = Path(__file__).resolve().parent.parent
 

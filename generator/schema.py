@@ -11,7 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from generator.spec_errors import KeyPath, SpecDocument, is_finite
+from clipformat.yaml_loader import KeyPath, SpecDocument, is_finite
 
 NUMBER, INTEGER, BOOLEAN, TEXT, VECTOR = "number", "integer", "boolean", "text", "vector"
 

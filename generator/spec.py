@@ -20,7 +20,7 @@ from generator import presets, shake, source_version, world
 from generator.camera import camera_pose, intrinsics, image_corner_rays
 from generator.schema import BOOLEAN, INTEGER, NUMBER, TEXT, VECTOR, Field, ListOf, check, reference_rows
 from generator.seeding import rng_for
-from generator.spec_errors import SpecDocument, load_yaml, parse_yaml_text
+from clipformat.yaml_loader import SpecDocument, load_yaml, parse_yaml_text
 
 FORMAT = "wavebench-scene/1"
 # A clip id names folders and result files: one path component, never "." or ".."

@@ -12,7 +12,7 @@ import math
 import numpy as np
 
 from generator.seeding import rng_for
-from generator.spec_errors import SpecDocument
+from clipformat.yaml_loader import SpecDocument
 
 # Instance ids (object pass indices in the EXR's IndexOB channel); 1..999 are people's.
 ID_SKY, ID_GROUND, ID_PATHS, ID_ROCKS, ID_TREES, ID_BUSHES, ID_MARKERS = 0, 1000, 1001, 1100, 2000, 3000, 4000

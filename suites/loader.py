@@ -33,7 +33,7 @@ from typing import Any, Callable
 
 from suites.model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions, canonical_hash, canonical_json
 from generator import source_version
-from generator.spec_errors import SpecDocument, SpecError, load_yaml
+from clipformat.yaml_loader import SpecDocument, SpecError, load_yaml
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 SUITES_DIR = REPO_ROOT / "scenes" / "suites"

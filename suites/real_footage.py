@@ -21,7 +21,7 @@ from clipformat.writer import finish_clip_folder, partial_dir
 from suites.export.ava import ACTIONS
 from suites.model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions
 from generator import assets
-from generator.spec_errors import SpecDocument, SpecError, load_yaml
+from clipformat.yaml_loader import SpecDocument, SpecError, load_yaml
 
 FORMAT = "wavebench-real/1"
 CONVERTER_VERSION = "real-footage/1"

@@ -11,7 +11,7 @@ import pytest
 from benchmark.cli import main as wavebench
 from benchmark.results import load_clip_results
 from detector_adapters.registry import GROUP, AdapterError, Registry, load_registration
-from generator.spec_errors import SpecError
+from clipformat.yaml_loader import SpecError
 from handmade_clips import Figure, write_clip
 
 FPS = 15.0

@@ -14,7 +14,7 @@ import yaml
 from generator import camera, shake
 from generator.flight import flight_state
 from generator.spec import resolve_scene, resolve_text
-from generator.spec_errors import SpecError
+from clipformat.yaml_loader import SpecError
 
 REPO = Path(__file__).resolve().parent.parent
 EXAMPLES = sorted((REPO / "scenes").glob("*.yaml"))

@@ -15,7 +15,7 @@ from generator.presets import GROUND_KINDS
 from generator.seeding import rng_for
 from generator.sensor import AUTO_EXPOSURE_LUMINANCE, srgb_encode
 from generator.spec import resolve_text
-from generator.spec_errors import SpecError
+from clipformat.yaml_loader import SpecError
 from generator.world import ID_MARKERS, marker_ring, world_ground_truth
 
 TEXEL_M, PIXEL_M = 0.02, 0.024          # the default texel; ~12 m altitude, -60 deg, Firefly MV

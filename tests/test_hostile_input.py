@@ -28,7 +28,7 @@ from benchmark.clip_truth import ClipError
 from detector_adapters.registry import load_registration
 from generator import api
 from generator.api import resolve_scene
-from generator.spec_errors import MAX_ALIAS_VALUES, MAX_FILE_BYTES, SpecError
+from clipformat.yaml_loader import MAX_ALIAS_VALUES, MAX_FILE_BYTES, SpecError
 from handmade_clips import Figure, write_clip
 
 TINY = "duration: 0.034\ncamera: {resolution: [32, 24]}\nrender: {preview: false}\n"

@@ -14,7 +14,7 @@ import OpenEXR
 import pytest
 
 from generator.api import render_scene
-from generator.spec_errors import SpecError
+from clipformat.yaml_loader import SpecError
 
 FPS = 15.0
 WAVE_HZ = 1.5

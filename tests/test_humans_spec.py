@@ -13,7 +13,7 @@ from generator.humans.mesh import build_body
 from generator.humans.motion import actor_state
 from generator.humans.pose import solve_pose
 from generator.humans.spec import resolve_actors
-from generator.spec_errors import SpecError, parse_yaml_text
+from clipformat.yaml_loader import SpecError, parse_yaml_text
 
 SCENE = {"duration": 6.0, "world": {"extent_m": [40.0, 40.0]}, "camera": {"fps": 30.0}}
 GOOD = textwrap.dedent("""\

@@ -21,7 +21,7 @@ from benchmark.cli import main as wavebench
 from benchmark.results import load_clip_results
 from suites.loader import Versions, load_suite
 from detector_adapters.registry import load_registration
-from generator.spec_errors import SpecError
+from clipformat.yaml_loader import SpecError
 from handmade_clips import Figure, write_clip
 
 FPS = 15.0

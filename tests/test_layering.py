@@ -1,7 +1,7 @@
 """The project's own imports, read with ast (nothing is imported): no import cycle, and no
 arrow up the layers of docs/architecture.md: clipformat/ imports no other package of the
 project; generator/ neither suites/ nor benchmark/; suites/ (suite production) not
-benchmark/ (scoring); detector_adapters/ neither suites/ nor benchmark/.
+benchmark/ (scoring); detector_adapters/ only clipformat/ (not generator/, suites/ or benchmark/).
 
 Every import counts, also one inside a function: a deferred import hides a cycle from the
 interpreter, not from the reader.
@@ -17,7 +17,7 @@ UPWARD = {  # package: the packages it must not import
     "clipformat": {"generator", "suites", "benchmark", "detector_adapters"},
     "generator": {"suites", "benchmark", "detector_adapters"},
     "suites": {"benchmark", "detector_adapters"},
-    "detector_adapters": {"suites", "benchmark"},
+    "detector_adapters": {"generator", "suites", "benchmark"},
 }
 
 

@@ -1,7 +1,7 @@
 """The reproduction table's first-try comparison with Table IV (benchmark/paper_table.py)."""
 from benchmark.paper_table import first_try_agreement, paper_first_try
 from benchmark.results import RESULT_SCHEMA, write_result
-from generator.spec_errors import load_yaml
+from clipformat.yaml_loader import load_yaml
 from suites.loader import suite_path
 
 

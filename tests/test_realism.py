@@ -15,7 +15,7 @@ from benchmark.cli import main
 from benchmark.realism import metrics, open_source, measure_source
 from benchmark.realism import regions as rg
 from benchmark.realism.regions_file import load_regions
-from generator.spec_errors import SpecError
+from clipformat.yaml_loader import SpecError
 from tests.handmade_clips import Figure, write_clip
 
 GROUND = 100

@@ -1,6 +1,6 @@
 import pytest
 
-from generator.spec_errors import SpecError, parse_yaml_text
+from clipformat.yaml_loader import SpecError, parse_yaml_text
 
 TEXT = """\
 camera:

@@ -7,7 +7,7 @@ import pytest
 import suites_standin as standin
 
 from suites.loader import Versions, load_suite
-from generator.spec_errors import SpecError
+from clipformat.yaml_loader import SpecError
 
 VERSIONS = Versions(generator="0.1.0", blender="5.0.1")
 

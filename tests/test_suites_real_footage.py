@@ -12,7 +12,7 @@ import pytest
 from suites.cache import ensure_rendered
 from suites.real_footage import box_metrics_available
 from suites.loader import load_suite
-from generator.spec_errors import SpecError
+from clipformat.yaml_loader import SpecError
 
 
 def write_video(path, frames, fps=15.0, size=(64, 48)):

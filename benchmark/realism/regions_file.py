@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 
-from generator.spec_errors import SpecDocument, load_yaml
+from clipformat.yaml_loader import SpecDocument, load_yaml
 
 from .regions import NAMED, Shape
 

@@ -7,7 +7,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from generator.spec_errors import SpecError, load_yaml
+from clipformat.yaml_loader import SpecError, load_yaml
 
 from ..clip_truth import ClipError, checked_annotations
 from . import regions as rg

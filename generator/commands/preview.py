@@ -13,7 +13,7 @@ import cv2
 import numpy as np
 
 from clipformat.check import ClipFolderError, read_annotations
-from generator.spec_errors import SpecError
+from clipformat.yaml_loader import SpecError
 
 GREY, YELLOW, RED, WHITE = (160, 160, 160), (0, 220, 255), (40, 40, 255), (255, 255, 255)
 UPSCALE_BELOW = 480       # frames smaller than this are enlarged (nearest) so labels stay legible

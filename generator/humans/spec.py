@@ -23,7 +23,7 @@ import numpy as np
 from generator.humans.actions import ACTIONS, gait_rate_hz
 from generator.humans.body import (AGE_RANGE, BODY_KEYS, GARMENT_KEYS, HAIR_STYLES, HEADWEAR,
                                    HEIGHT_RANGE, LENGTHS, PATTERNS, SEXES, resolve_body)
-from generator.spec_errors import SpecDocument
+from clipformat.yaml_loader import SpecDocument
 
 ACTOR_KEYS = {"id", "instance_id", "body", "position", "heading_deg", "path", "action", "timeline"}
 SEGMENT_KEYS = {"action", "start_s", "end_s", "rate_hz", "amplitude_deg", "phase_deg", "handedness",
