@@ -22,6 +22,7 @@ from clipformat.files import atomic_write_bytes, atomic_write_json
 
 SCHEMA = "wavebench-sim-vs-real/1"
 FILE_PREFIX = "sim-vs-real-"
+DEFAULT_METRIC = "dr"
 
 
 class CompareError(ValueError):
@@ -163,7 +164,9 @@ def sim_real_html(c: dict, board: dict) -> str:
 
 
 def write(c: dict, out_dir: Path) -> Path:
-    stem = f"{FILE_PREFIX}{c['real']['suite']}"
+    """sim-vs-real-<real suite>[-<metric>].json / .md: DR keeps the plain name, every other
+    metric its own files, so comparing on a second metric does not replace the first."""
+    stem = f"{FILE_PREFIX}{c['real']['suite']}" + ("" if c["metric"] == DEFAULT_METRIC else f"-{c['metric']}")
     atomic_write_json(Path(out_dir) / f"{stem}.json", c)
     atomic_write_bytes(Path(out_dir) / f"{stem}.md", markdown(c).encode())
     return Path(out_dir) / f"{stem}.json"

@@ -172,6 +172,10 @@ def test_compare_suites_writes_rank_correlations_with_a_seeded_interval(tmp_path
     page = (tmp_path / "syn" / "index.html").read_text()
     assert "Sim vs real: syn vs real" in page and "Spearman rho +1.00" in page
     assert "Spearman rho +1.00" in capsys.readouterr().out
+    assert wavebench([*argv, "--metric", "mr"]) == 0  # a second metric: its own files, the first kept
+    assert json.loads((tmp_path / "syn" / "sim-vs-real-real-mr.json").read_text())["metric"] == "mr"
+    assert json.loads((tmp_path / "syn" / "sim-vs-real-real.json").read_text()) == out
+    assert "MR synthetic" in (tmp_path / "syn" / "index.html").read_text()
     assert wavebench(["compare-suites", "syn", "nowhere", "--results", str(tmp_path)]) == 2
 
 

@@ -21,7 +21,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("synthetic", help="synthetic suite: a name under --results or a results folder")
     parser.add_argument("real", help="real suite: a name under --results or a results folder")
     parser.add_argument("--results", type=Path, default=Path("results"), help="parent of the suites' folders")
-    parser.add_argument("--metric", default="dr", choices=list(CLIP_RATES), help="the clip rate to rank by (default dr)")
+    parser.add_argument("--metric", default=sim_real.DEFAULT_METRIC, choices=list(CLIP_RATES),
+                        help=f"the clip rate to rank by (default {sim_real.DEFAULT_METRIC}; another metric writes its own files)")
     parser.add_argument("--seed", type=int, default=BOOTSTRAP_SEED, help=f"bootstrap seed (default {BOOTSTRAP_SEED})")
     parser.add_argument("--resamples", type=int, default=BOOTSTRAP_RESAMPLES,
                         help=f"bootstrap resamples (default {BOOTSTRAP_RESAMPLES})")
