@@ -107,7 +107,8 @@ TrackReport GestureClassifier::classify(const Track& track, const Box& box, cons
         r.symmetry = correlation(track.left, track.right);
         if (*r.symmetry < params_.symmetry_min_correlation) r.periodic = false;  // periodic, not the signal
     }
-    if (params_.upper_motion_test && facts.altitude_m) {
+    const double depression = facts.pitch_deg ? -*facts.pitch_deg : 0.0;
+    if (params_.upper_motion_test && facts.altitude_m && depression >= params_.upper_motion_min_depression_deg) {
         double up = 0, low = 0;
         for (const double v : track.upper) up += v;
         for (const double v : track.lower) low += v;

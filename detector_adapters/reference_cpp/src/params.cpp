@@ -155,6 +155,8 @@ void Params::validate(const string& where) const {
             "must be in [-1, 1]");
     require(symmetry_max_depression_deg >= 0 && symmetry_max_depression_deg <= 90, where,
             "symmetry_max_depression_deg", "must be in [0, 90]");
+    require(upper_motion_min_depression_deg >= 0 && upper_motion_min_depression_deg <= 90, where,
+            "upper_motion_min_depression_deg", "must be in [0, 90]");
     require(upper_motion_min_fraction >= 0 && upper_motion_min_fraction <= 1, where, "upper_motion_min_fraction",
             "must be in [0, 1]");
     require(signal_min_frames >= 0, where, "signal_min_frames", "must be >= 0 (0 = off)");

@@ -588,6 +588,42 @@ void test_symmetry_on_level_views() {
     check(!c.classify(apart, box, ring, steep).periodic, "symmetry: max depression 90 -> tested on every view");
 }
 
+// The upper-motion test applies only from a camera looking down at least
+// upper_motion_min_depression_deg (wavebench: 30): a periodic, still track whose motion is
+// three quarters in its box's lower half is rejected from 55 degrees down, untested from 12.
+void test_upper_motion_from_above_only() {
+    Params p;
+    apply_preset(p, "wavebench");
+    p.signal_min_frames = 0;
+    p.symmetry_test = false;
+    const double fps = 25;
+    const int n = 100;
+    HomographyRing ring(n);
+    Track legs;
+    for (int i = 0; i < n; ++i) {
+        ring.push(cv::Matx33d::eye());
+        const double s = 10 + 5 * std::sin(2 * CV_PI * 1.0 * i / fps);
+        legs.signal.push_back(s);
+        legs.centres.push_back({50, 50});
+        legs.upper.push_back(1);
+        legs.lower.push_back(3);
+    }
+    GestureClassifier c(p, fps, n, false);
+    const Box box{40, 30, 60, 70};
+    FrameFacts level, steep;
+    level.altitude_m = 3;
+    level.pitch_deg = -12;
+    steep.altitude_m = 10;
+    steep.pitch_deg = -55;
+    const TrackReport above = c.classify(legs, box, ring, steep);
+    check(!above.periodic && above.upper_fraction && std::abs(*above.upper_fraction - 0.25) < 1e-9,
+          "upper motion: 55 degrees down, 0.25 in the upper half -> rejected");
+    const TrackReport ahead = c.classify(legs, box, ring, level);
+    check(ahead.periodic && !ahead.upper_fraction, "upper motion: 12 degrees down, no test, no field");
+    p.upper_motion_min_depression_deg = 0;
+    check(!c.classify(legs, box, ring, level).periodic, "upper motion: min depression 0 -> tested at 12 degrees too");
+}
+
 void test_presets() {
     Params p;
     apply_preset(p, "original_pelican");
@@ -627,6 +663,7 @@ int main() {
     test_integer_geometry();
     test_new_tracks_outside_gate();
     test_symmetry_on_level_views();
+    test_upper_motion_from_above_only();
     test_presets();
     std::printf("%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
