@@ -19,7 +19,7 @@ definitions:
   wave: &wave {id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90}
   walk: &walk {id: 1, action: walk, path: [[-5.0, 0.5], [5.0, 0.5]]}     # out of the 3.8 m wide view and back, as KTH actors do
   run: &run {id: 1, action: run, path: [[-8.0, 0.8], [8.0, 0.8]]}        # off screen ~2 s at each end
-  speckled: &speckled {kind: stubble, detail: 1.0, contrast: 0.4}   # FAST-30 20, noise 3.7, high-pass 6.1 (person04_running_d1: 24, 5.9, 7.6)
+  speckled: &speckled {kind: stubble, detail: 2.0, contrast: 0.6}   # FAST-30 13-27 per background frame at seeds 2, 4 (person04_running_d1: 24; detail 1.0, contrast 0.4-0.7 gave 4-14)
   actors: &actors                    # odd actors: the base's sparse ground; even: speckled
     values:
       "1": {seed: 1}
