@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Collection
 
 import yaml
 
@@ -62,17 +62,23 @@ class SpecDocument:
     def error(self, path: KeyPath, message: str) -> SpecError:
         return SpecError(self.file, self.line_of(path), dotted(path), message)
 
-    def check_keys(self, path: KeyPath, value: Any, allowed: set, required: set = frozenset()) -> None:
-        """Raise unless `value` (found at `path`) is a mapping with only `allowed` keys and
-        every `required` one."""
+    def check_keys(self, path: KeyPath, value: Any, allowed: Collection[str],
+                   required: Collection[str] = ()) -> dict:
+        """`value` (found at `path`) when it is a mapping with only `allowed` keys and every
+        `required` one. The key check of every file, in one wording: a value that is no
+        mapping and a missing key at the mapping's line, an unknown key at its own line (the
+        first in the file), each naming the known keys in sorted order."""
+        path = tuple(path)
+        known = ", ".join(sorted(allowed))
         if not isinstance(value, dict):
-            raise self.error(path, "must be a mapping")
+            raise self.error(path, f"must be a section of keys ({known}), got {value!r}")
         for key in value:
             if key not in allowed:
-                raise self.error(tuple(path) + (key,), f"unknown key (known: {', '.join(sorted(allowed))})")
+                raise self.error(path + (key,), f"unknown key (known keys: {known})")
         for key in sorted(required):
             if key not in value:
                 raise self.error(path, f"missing key '{key}'")
+        return value
 
 
 def _convert(node: yaml.Node, path: KeyPath, lines: dict, file: str) -> Any:

@@ -72,15 +72,7 @@ class CommandAdapter(Adapter):
 def load_registration(path: str | Path) -> CommandAdapter:
     """Read one YAML registration; every problem names the file, line and key."""
     doc = load_yaml(path)
-    data = doc.data
-    if not isinstance(data, dict):
-        raise doc.error((), "an adapter registration must be a mapping")
-    for key in data:
-        if key not in YAML_KEYS:
-            raise doc.error((key,), f"unknown key; expected one of {sorted(YAML_KEYS)}")
-    for key in YAML_REQUIRED:
-        if key not in data:
-            raise doc.error((), f"missing required key '{key}'")
+    data = doc.check_keys((), doc.data, YAML_KEYS, YAML_REQUIRED)
     name = data["name"]
     if not isinstance(name, str) or not NAME.match(name):
         raise doc.error(("name",), f"must be a name of letters, digits, '_' or '-', got {name!r}")

@@ -97,13 +97,7 @@ def check_value(doc: SpecDocument, path: KeyPath, field: Field, value: Any) -> A
 
 def check(doc: SpecDocument, path: KeyPath, schema: dict, data: Any) -> dict:
     """Validate `data` (a section at `path`) against `schema`; return it with defaults."""
-    if data is None:
-        data = {}
-    if not isinstance(data, dict):
-        raise doc.error(path, f"must be a section of keys ({', '.join(schema)}), got {data!r}")
-    for key in data:
-        if key not in schema:
-            raise doc.error(path + (key,), f"unknown key; known keys here: {', '.join(schema)}")
+    data = doc.check_keys(path, {} if data is None else data, schema)
     out = {}
     for key, node in schema.items():
         sub = path + (key,)

@@ -55,3 +55,21 @@ def test_check_keys_names_the_unknown_key_and_the_missing_one():
     with pytest.raises(SpecError) as info:
         doc.check_keys(("clip",), {"id": "a"}, {"id", "video"}, required={"video"})
     assert "missing key 'video'" in str(info.value) and info.value.line == 1
+
+
+def test_every_reader_words_an_unknown_key_alike(tmp_path):
+    """Adapter registrations, scene sections and actors share SpecDocument.check_keys."""
+    from detector_adapters.registry import load_registration
+    from generator.spec import resolve_text
+    registration = tmp_path / "mine.yaml"
+    registration.write_text("name: mine\ncommand: [./det]\ntimeout: 5\n")
+    with pytest.raises(SpecError) as info:
+        load_registration(registration)
+    assert str(info.value) == (f"{registration}:3: key 'timeout': unknown key "
+                               "(known keys: command, description, env, name, timeout_s, version)")
+    with pytest.raises(SpecError) as info:
+        resolve_text("seed: 1\ncamera:\n  fsp: 30\n", "scene.yaml")
+    assert str(info.value).startswith("scene.yaml:3: key 'camera.fsp': unknown key (known keys: exposure_ev, fps,")
+    with pytest.raises(SpecError) as info:
+        resolve_text("actors:\n  - id: 1\n    positon: [0, 0]\n", "scene.yaml")
+    assert str(info.value).startswith("scene.yaml:3: key 'actors[0].positon': unknown key (known keys: action,")

@@ -62,12 +62,8 @@ class _Checker:
         raise self.doc.error(path, msg)
 
     def mapping(self, value, path, allowed):
-        if not isinstance(value, dict):
-            self.fail(path, f"must be a mapping, got {value!r}")
-        unknown = sorted(set(value) - set(allowed))
-        if unknown:
-            self.fail(path + (unknown[0],), f"unknown key; known keys: {', '.join(sorted(allowed))}")
-        return value
+        """`value` when it is a mapping of `allowed` keys (the one key check of every file)."""
+        return self.doc.check_keys(path, value, allowed)
 
     def number(self, value, path, lo=-math.inf, hi=math.inf, what="a number"):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
