@@ -1,10 +1,16 @@
-"""Named presets: the camera sensors, light conditions, shake levels and render presets.
+"""Named presets: the camera sensors, light conditions, shake levels and render presets,
+and the scene's default length and ground size.
 
 A scene names a preset and may override any of its values; ``generator.spec`` fills
 every value the scene leaves out (null) from here. This table and ``generator.spec``'s
 schema are the only places where defaults are written.
 """
 from __future__ import annotations
+
+# A scene's length in seconds and the side lengths [x, y] in metres of its ground, when the
+# scene gives neither: the schema's defaults, which the people plug-in reads as well.
+DURATION_S = 3.0
+WORLD_EXTENT_M = (80.0, 80.0)
 
 # The paper's camera (Sec. III-E): Point Grey Firefly MV, global shutter, 640x480, up to 60 fps,
 # 6.0 um pixels. The paper does not name the lens; a 3.5 mm lens gives a 57.5 deg horizontal

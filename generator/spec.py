@@ -71,10 +71,10 @@ SCHEMA: dict = {
     "generator_version": Field(TEXT, nullable=True, help="written by the generator; ignored on input"),
     "clip_id": Field(TEXT, nullable=True, help="defaults to the scene file's name"),
     "seed": Field(INTEGER, 0, min=0, max=2**31 - 1),
-    "duration": Field(NUMBER, 3.0, min=0.01, max=3600, help="seconds"),
+    "duration": Field(NUMBER, presets.DURATION_S, min=0.01, max=3600, help="seconds"),
     "frames": Field(VECTOR, length=2, min=0, nullable=True, help="[first, end) timeline frames to render"),
     "world": {
-        "extent_m": Field(VECTOR, [80.0, 80.0], length=2, min=5, max=2000),
+        "extent_m": Field(VECTOR, list(presets.WORLD_EXTENT_M), length=2, min=5, max=2000),
         "ground": {
             "kind": Field(TEXT, "mown_lawn", choices=presets.GROUND_KINDS, help="what the ground is (docs: ground types)"),
             "texel_m": Field(NUMBER, 0.02, min=0.004, max=0.5, help="texture resolution on the ground"),

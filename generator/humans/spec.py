@@ -8,8 +8,11 @@ with the SpecDocument (so errors name file, line and key), the scene resolved so
 numpy Generator reserved for actors. The returned list is JSON-serialisable, goes to
 resolved["actors"], and re-renders the same people exactly. Format: docs/actors.md.
 
-Keys of `scene` read (all optional, defaults in brackets): duration (seconds) [10];
-world.extent_m, the side lengths [x, y] of a field centred on the origin [100 x 100].
+Keys of `scene` read: duration (seconds) and world.extent_m, the side lengths [x, y] of a
+field centred on the origin. The generator passes the scene with the schema's defaults
+filled in; a scene without them (a caller of its own) gets the same defaults, from
+generator.presets.
+
 Resolution is idempotent: the resolved list is itself a valid `actors:` section that resolves
 to the same list (scene.resolved.yaml is resolved again when a clip is re-rendered).
 """
@@ -23,6 +26,7 @@ import numpy as np
 from generator.humans.actions import ACTIONS, gait_rate_hz
 from generator.humans.body import (AGE_RANGE, BODY_KEYS, GARMENT_KEYS, HAIR_STYLES, HEADWEAR,
                                    HEIGHT_RANGE, LENGTHS, PATTERNS, SEXES, resolve_body)
+from generator.presets import DURATION_S, WORLD_EXTENT_M
 from clipformat.yaml_loader import SpecDocument
 
 ACTOR_KEYS = {"id", "instance_id", "body", "position", "heading_deg", "path", "action", "timeline"}
@@ -30,8 +34,6 @@ SEGMENT_KEYS = {"action", "start_s", "end_s", "rate_hz", "amplitude_deg", "phase
                 "speed_mps", "variation"}
 HANDEDNESS = ("right", "left")
 DEFAULT_VARIATION = 0.05
-DEFAULT_DURATION_S = 10.0
-DEFAULT_WORLD_HALF = 50.0
 EDGE_MARGIN_M = 0.5
 MAX_PERSON_ID = 999
 MAX_TIME_S = 36000.0
@@ -41,17 +43,16 @@ def scene_duration(scene: dict) -> float:
     value = scene.get("duration")
     if isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0:
         return float(value)
-    return DEFAULT_DURATION_S
+    return DURATION_S
 
 
 def world_bounds(scene: dict) -> tuple[float, float, float, float]:
     """(x_min, y_min, x_max, y_max) of the ground people may stand on."""
     world = scene.get("world") if isinstance(scene.get("world"), dict) else {}
     size = world.get("extent_m")
-    if isinstance(size, list) and len(size) == 2 and all(isinstance(v, (int, float)) for v in size):
-        return -size[0] / 2, -size[1] / 2, size[0] / 2, size[1] / 2
-    h = DEFAULT_WORLD_HALF
-    return -h, -h, h, h
+    if not (isinstance(size, list) and len(size) == 2 and all(isinstance(v, (int, float)) for v in size)):
+        size = WORLD_EXTENT_M
+    return -size[0] / 2, -size[1] / 2, size[0] / 2, size[1] / 2
 
 
 class _Checker:
