@@ -25,7 +25,7 @@ from clipformat.check import FORMAT, is_complete
 from clipformat.writer import finish_clip_folder, partial_dir
 from generator import source_version
 from generator.camera import homography_to_prev
-from generator.spec import flight_conditions
+from generator.spec import scene_conditions
 from generator.world import world_ground_truth
 
 EXR_CHANNELS = {"depth": "Depth.V", "instance_id": "IndexOB.V"}
@@ -111,7 +111,7 @@ def assemble_annotations(partial: Path, spec: dict) -> dict:
         "format": FORMAT, "clip_id": spec["clip_id"], "seed": spec["seed"], "fps": spec["camera"]["fps"],
         "width": width, "height": height, "num_frames": end - first, "first_timeline_frame": first,
         "generator_version": source_version(), "blender_version": engine["blender_version"],
-        "conditions": flight_conditions(spec),
+        "conditions": scene_conditions(spec),
         "world": world_ground_truth(spec),
         "exr_layers": dict(EXR_CHANNELS),
         "persons_meta": json.loads(meta_file.read_text()) if meta_file.exists() else [],

@@ -369,16 +369,23 @@ def distractor_actions(actors: list) -> list[str]:
     return sorted(actions)
 
 
-def flight_conditions(spec: dict) -> dict:
-    """Per-clip conditions for breakdowns (annotations.json `conditions`)."""
-    world_ = spec["world"]
-    distractors = [*(["trees"] if world_["trees"]["count"] else []),
-                   *(["bushes"] if world_["bushes"]["count"] else []),
-                   *distractor_actions(spec.get("actors", []))]
+def scene_conditions(spec: dict) -> dict:
+    """The conditions a scene is rendered under, the keys its results break down by
+    (annotations.json `conditions`): the flight's altitude, the light, the camera shake,
+    the distractors, the sun's elevation, the wind and the render preset."""
     return {"altitude_m": spec["flight"]["altitude_m"], "light": spec["light"]["preset"],
-            "shake": spec["shake"]["level"], "distractors": ",".join(distractors) or "none",
+            "shake": spec["shake"]["level"], "distractors": ",".join(distractors(spec)) or "none",
             "sun_elevation_deg": spec["light"]["sun_elevation_deg"],
-            "wind_strength": world_["wind"]["strength"], "render_preset": spec["render"]["preset"]}
+            "wind_strength": spec["world"]["wind"]["strength"], "render_preset": spec["render"]["preset"]}
+
+
+def distractors(spec: dict) -> list[str]:
+    """What may move like a signal and is not one: swaying trees and bushes, then the
+    actions of the people who never give it."""
+    world_ = spec["world"]
+    return [*(["trees"] if world_["trees"]["count"] else []),
+            *(["bushes"] if world_["bushes"]["count"] else []),
+            *distractor_actions(spec.get("actors", []))]
 
 
 if __name__ == "__main__":

@@ -191,12 +191,12 @@ def test_hover_and_waypoints():
 
 
 def test_conditions_name_the_distractors_not_the_signaller():
-    from generator.spec import flight_conditions
+    from generator.spec import scene_conditions
     waver_among_walkers = resolve_scene(REPO / "scenes" / "people-wave-walkers-12m.yaml")
-    distractors = flight_conditions(waver_among_walkers)["distractors"].split(",")
+    distractors = scene_conditions(waver_among_walkers)["distractors"].split(",")
     assert {"walk", "run"} <= set(distractors) and "wave_both" not in distractors
     digger_and_waver = resolve_scene(REPO / "scenes" / "people-dig-and-wave.yaml")
-    assert "dig" in flight_conditions(digger_and_waver)["distractors"].split(",")
+    assert "dig" in scene_conditions(digger_and_waver)["distractors"].split(",")
 
 
 def test_resolved_spec_names_the_generator_source_that_renders_it():
