@@ -156,12 +156,17 @@ def _complete_problem(folder: Path) -> tuple[dict | None, str | None]:
     return complete, None
 
 
-def read_complete(folder: Path) -> dict:
-    """COMPLETE's content (frames, annotations_sha256); raises ClipFolderError."""
-    complete, why = _complete_problem(folder)
+def _found_or_raise(folder: Path, found: tuple[dict | None, str | None]) -> dict:
+    """The value of a (value, why not) pair; raises ClipFolderError(folder, why) when there is a why."""
+    value, why = found
     if why:
         raise ClipFolderError(folder, why)
-    return complete
+    return value
+
+
+def read_complete(folder: Path) -> dict:
+    """COMPLETE's content (frames, annotations_sha256); raises ClipFolderError."""
+    return _found_or_raise(folder, _complete_problem(folder))
 
 
 def _checked_annotations(folder: Path) -> tuple[dict | None, str | None]:
@@ -172,10 +177,7 @@ def _checked_annotations(folder: Path) -> tuple[dict | None, str | None]:
 def read_annotations(folder: Path) -> dict:
     """The parsed annotations.json of a finished clip, checked against COMPLETE (module
     docstring); raises ClipFolderError. The frames are not looked at: clip_problem does that."""
-    annotations, why = _checked_annotations(folder)
-    if why:
-        raise ClipFolderError(folder, why)
-    return annotations
+    return _found_or_raise(folder, _checked_annotations(folder))
 
 
 def _checked_structure(folder: Path) -> tuple[dict | None, str | None]:
