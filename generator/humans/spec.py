@@ -109,27 +109,31 @@ def _check_body(c: _Checker, body, path) -> dict:
             c.number(body[key], path + (key,), 0.0, 1.0)
     for key in ("upper", "lower"):
         if key in body:
-            g = c.mapping(body[key], path + (key,), GARMENT_KEYS)
-            for ck in ("colour", "colour2"):
-                if ck in g:
-                    c.colour(g[ck], path + (key, ck))
-            if "pattern" in g:
-                c.choice(g["pattern"], path + (key, "pattern"), PATTERNS)
-            if "length" in g:
-                c.choice(g["length"], path + (key, "length"), LENGTHS)
-    if "hair" in body:
-        h = c.mapping(body["hair"], path + ("hair",), {"style", "colour"})
-        if "style" in h:
-            c.choice(h["style"], path + ("hair", "style"), HAIR_STYLES)
-        if "colour" in h:
-            c.colour(h["colour"], path + ("hair", "colour"))
-    if "headwear" in body:
-        h = c.mapping(body["headwear"], path + ("headwear",), {"kind", "colour"})
-        if "kind" in h:
-            c.choice(h["kind"], path + ("headwear", "kind"), HEADWEAR)
-        if "colour" in h:
-            c.colour(h["colour"], path + ("headwear", "colour"))
+            _check_garment(c, body[key], path + (key,))
+    for key, kind, options in (("hair", "style", HAIR_STYLES), ("headwear", "kind", HEADWEAR)):
+        if key in body:
+            _check_kind_and_colour(c, body[key], path + (key,), kind, options)
     return out
+
+
+def _check_garment(c: _Checker, garment, path) -> None:
+    c.mapping(garment, path, GARMENT_KEYS)
+    for key in ("colour", "colour2"):
+        if key in garment:
+            c.colour(garment[key], path + (key,))
+    if "pattern" in garment:
+        c.choice(garment["pattern"], path + ("pattern",), PATTERNS)
+    if "length" in garment:
+        c.choice(garment["length"], path + ("length",), LENGTHS)
+
+
+def _check_kind_and_colour(c: _Checker, value, path, kind: str, options) -> None:
+    """Hair or headwear: {`kind`: one of `options`, colour: [r, g, b]}, both optional."""
+    c.mapping(value, path, {kind, "colour"})
+    if kind in value:
+        c.choice(value[kind], path + (kind,), options)
+    if "colour" in value:
+        c.colour(value["colour"], path + ("colour",))
 
 
 def _raw_segments(c: _Checker, actor: dict, path) -> list[tuple[dict, tuple]]:
