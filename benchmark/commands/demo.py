@@ -13,10 +13,10 @@ from detector_adapters.registry import AdapterError, Registry
 
 import suites.loader as suites
 from suites.cache import ensure_rendered
-from ..harness import SuiteInfo, describe_failures
+from ..harness import SuiteInfo
 from clipformat.files import writable_folder
 from ..clip_truth import ClipError, load_clip
-from .run import DEFAULT_RESULTS, score_and_publish
+from .run import DEFAULT_RESULTS, print_leaderboard, score_and_publish
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
 DEMO_SUITE = REPO_ROOT / "scenes" / "suites" / "demo.yaml"
@@ -59,9 +59,7 @@ def run(args) -> int:
     except ClipError as exc:  # a clip that fails its checks, before any adapter runs
         print(f"wavebench demo: {exc}", file=sys.stderr)
         return 2
-    print((args.results / suite.name / "leaderboard.md").read_text())
-    for line in describe_failures(results):
-        print(f"wavebench demo: failed: {line}", file=sys.stderr)
+    print_leaderboard("demo", args, suite, results)
     print(f"clips: {', '.join(str(c) for c in clips)}")
     print(f"leaderboard page: {page.resolve()}")
     return 0

@@ -102,6 +102,14 @@ def score_and_publish(args, clips, suite, adapters) -> tuple[dict, Path, list[di
     return board, page, results
 
 
+def print_leaderboard(command: str, args, suite, results: list[dict]) -> None:
+    """The leaderboard just published, on stdout; every failed run of an adapter on a clip
+    on stderr, as `wavebench <command>: failed: ...`."""
+    print((args.results / suite.name / "leaderboard.md").read_text())
+    for line in describe_failures(results):
+        print(f"wavebench {command}: failed: {line}", file=sys.stderr)
+
+
 def check_timeout(args) -> None:
     if args.timeout is not None and not valid_timeout(args.timeout):
         raise AdapterError(f"--timeout: must be a positive finite number of seconds, got {args.timeout!r}")
@@ -119,8 +127,6 @@ def run(args) -> int:
     except (ClipError, AdapterError) as exc:
         print(f"wavebench run: {exc}", file=sys.stderr)
         return 2
-    print((args.results / suite.name / "leaderboard.md").read_text())
-    for line in describe_failures(results):
-        print(f"wavebench run: failed: {line}", file=sys.stderr)
+    print_leaderboard("run", args, suite, results)
     print(f"leaderboard page: {page.resolve()}")
     return 0
