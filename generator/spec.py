@@ -71,10 +71,10 @@ SCHEMA: dict = {
     "generator_version": Field(TEXT, nullable=True, help="written by the generator; ignored on input"),
     "clip_id": Field(TEXT, nullable=True, help="defaults to the scene file's name"),
     "seed": Field(INTEGER, 0, min=0, max=2**31 - 1),
-    "duration": Field(NUMBER, 3.0, min=0.01, max=3600, help="seconds"),
+    "duration": Field(NUMBER, presets.DURATION_S, min=0.01, max=3600, help="seconds"),
     "frames": Field(VECTOR, length=2, min=0, nullable=True, help="[first, end) timeline frames to render"),
     "world": {
-        "extent_m": Field(VECTOR, [80.0, 80.0], length=2, min=5, max=2000),
+        "extent_m": Field(VECTOR, list(presets.WORLD_EXTENT_M), length=2, min=5, max=2000),
         "ground": {
             "kind": Field(TEXT, "mown_lawn", choices=presets.GROUND_KINDS, help="what the ground is (docs: ground types)"),
             "texel_m": Field(NUMBER, 0.02, min=0.004, max=0.5, help="texture resolution on the ground"),
@@ -369,16 +369,23 @@ def distractor_actions(actors: list) -> list[str]:
     return sorted(actions)
 
 
-def flight_conditions(spec: dict) -> dict:
-    """Per-clip conditions for breakdowns (annotations.json `conditions`)."""
-    world_ = spec["world"]
-    distractors = [*(["trees"] if world_["trees"]["count"] else []),
-                   *(["bushes"] if world_["bushes"]["count"] else []),
-                   *distractor_actions(spec.get("actors", []))]
+def scene_conditions(spec: dict) -> dict:
+    """The conditions a scene is rendered under, the keys its results break down by
+    (annotations.json `conditions`): the flight's altitude, the light, the camera shake,
+    the distractors, the sun's elevation, the wind and the render preset."""
     return {"altitude_m": spec["flight"]["altitude_m"], "light": spec["light"]["preset"],
-            "shake": spec["shake"]["level"], "distractors": ",".join(distractors) or "none",
+            "shake": spec["shake"]["level"], "distractors": ",".join(distractors(spec)) or "none",
             "sun_elevation_deg": spec["light"]["sun_elevation_deg"],
-            "wind_strength": world_["wind"]["strength"], "render_preset": spec["render"]["preset"]}
+            "wind_strength": spec["world"]["wind"]["strength"], "render_preset": spec["render"]["preset"]}
+
+
+def distractors(spec: dict) -> list[str]:
+    """What may move like a signal and is not one: swaying trees and bushes, then the
+    actions of the people who never give it."""
+    world_ = spec["world"]
+    return [*(["trees"] if world_["trees"]["count"] else []),
+            *(["bushes"] if world_["bushes"]["count"] else []),
+            *distractor_actions(spec.get("actors", []))]
 
 
 if __name__ == "__main__":

@@ -8,8 +8,11 @@ with the SpecDocument (so errors name file, line and key), the scene resolved so
 numpy Generator reserved for actors. The returned list is JSON-serialisable, goes to
 resolved["actors"], and re-renders the same people exactly. Format: docs/actors.md.
 
-Keys of `scene` read (all optional, defaults in brackets): duration (seconds) [10];
-world.extent_m, the side lengths [x, y] of a field centred on the origin [100 x 100].
+Keys of `scene` read: duration (seconds) and world.extent_m, the side lengths [x, y] of a
+field centred on the origin. The generator passes the scene with the schema's defaults
+filled in; a scene without them (a caller of its own) gets the same defaults, from
+generator.presets.
+
 Resolution is idempotent: the resolved list is itself a valid `actors:` section that resolves
 to the same list (scene.resolved.yaml is resolved again when a clip is re-rendered).
 """
@@ -23,6 +26,7 @@ import numpy as np
 from generator.humans.actions import ACTIONS, gait_rate_hz
 from generator.humans.body import (AGE_RANGE, BODY_KEYS, GARMENT_KEYS, HAIR_STYLES, HEADWEAR,
                                    HEIGHT_RANGE, LENGTHS, PATTERNS, SEXES, resolve_body)
+from generator.presets import DURATION_S, WORLD_EXTENT_M
 from clipformat.yaml_loader import SpecDocument
 
 ACTOR_KEYS = {"id", "instance_id", "body", "position", "heading_deg", "path", "action", "timeline"}
@@ -30,8 +34,6 @@ SEGMENT_KEYS = {"action", "start_s", "end_s", "rate_hz", "amplitude_deg", "phase
                 "speed_mps", "variation"}
 HANDEDNESS = ("right", "left")
 DEFAULT_VARIATION = 0.05
-DEFAULT_DURATION_S = 10.0
-DEFAULT_WORLD_HALF = 50.0
 EDGE_MARGIN_M = 0.5
 MAX_PERSON_ID = 999
 MAX_TIME_S = 36000.0
@@ -41,17 +43,16 @@ def scene_duration(scene: dict) -> float:
     value = scene.get("duration")
     if isinstance(value, (int, float)) and not isinstance(value, bool) and value > 0:
         return float(value)
-    return DEFAULT_DURATION_S
+    return DURATION_S
 
 
 def world_bounds(scene: dict) -> tuple[float, float, float, float]:
     """(x_min, y_min, x_max, y_max) of the ground people may stand on."""
     world = scene.get("world") if isinstance(scene.get("world"), dict) else {}
     size = world.get("extent_m")
-    if isinstance(size, list) and len(size) == 2 and all(isinstance(v, (int, float)) for v in size):
-        return -size[0] / 2, -size[1] / 2, size[0] / 2, size[1] / 2
-    h = DEFAULT_WORLD_HALF
-    return -h, -h, h, h
+    if not (isinstance(size, list) and len(size) == 2 and all(isinstance(v, (int, float)) for v in size)):
+        size = WORLD_EXTENT_M
+    return -size[0] / 2, -size[1] / 2, size[0] / 2, size[1] / 2
 
 
 class _Checker:
@@ -62,12 +63,8 @@ class _Checker:
         raise self.doc.error(path, msg)
 
     def mapping(self, value, path, allowed):
-        if not isinstance(value, dict):
-            self.fail(path, f"must be a mapping, got {value!r}")
-        unknown = sorted(set(value) - set(allowed))
-        if unknown:
-            self.fail(path + (unknown[0],), f"unknown key; known keys: {', '.join(sorted(allowed))}")
-        return value
+        """`value` when it is a mapping of `allowed` keys (the one key check of every file)."""
+        return self.doc.check_keys(path, value, allowed)
 
     def number(self, value, path, lo=-math.inf, hi=math.inf, what="a number"):
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
@@ -112,27 +109,31 @@ def _check_body(c: _Checker, body, path) -> dict:
             c.number(body[key], path + (key,), 0.0, 1.0)
     for key in ("upper", "lower"):
         if key in body:
-            g = c.mapping(body[key], path + (key,), GARMENT_KEYS)
-            for ck in ("colour", "colour2"):
-                if ck in g:
-                    c.colour(g[ck], path + (key, ck))
-            if "pattern" in g:
-                c.choice(g["pattern"], path + (key, "pattern"), PATTERNS)
-            if "length" in g:
-                c.choice(g["length"], path + (key, "length"), LENGTHS)
-    if "hair" in body:
-        h = c.mapping(body["hair"], path + ("hair",), {"style", "colour"})
-        if "style" in h:
-            c.choice(h["style"], path + ("hair", "style"), HAIR_STYLES)
-        if "colour" in h:
-            c.colour(h["colour"], path + ("hair", "colour"))
-    if "headwear" in body:
-        h = c.mapping(body["headwear"], path + ("headwear",), {"kind", "colour"})
-        if "kind" in h:
-            c.choice(h["kind"], path + ("headwear", "kind"), HEADWEAR)
-        if "colour" in h:
-            c.colour(h["colour"], path + ("headwear", "colour"))
+            _check_garment(c, body[key], path + (key,))
+    for key, kind, options in (("hair", "style", HAIR_STYLES), ("headwear", "kind", HEADWEAR)):
+        if key in body:
+            _check_kind_and_colour(c, body[key], path + (key,), kind, options)
     return out
+
+
+def _check_garment(c: _Checker, garment, path) -> None:
+    c.mapping(garment, path, GARMENT_KEYS)
+    for key in ("colour", "colour2"):
+        if key in garment:
+            c.colour(garment[key], path + (key,))
+    if "pattern" in garment:
+        c.choice(garment["pattern"], path + ("pattern",), PATTERNS)
+    if "length" in garment:
+        c.choice(garment["length"], path + ("length",), LENGTHS)
+
+
+def _check_kind_and_colour(c: _Checker, value, path, kind: str, options) -> None:
+    """Hair or headwear: {`kind`: one of `options`, colour: [r, g, b]}, both optional."""
+    c.mapping(value, path, {kind, "colour"})
+    if kind in value:
+        c.choice(value[kind], path + (kind,), options)
+    if "colour" in value:
+        c.colour(value["colour"], path + ("colour",))
 
 
 def _raw_segments(c: _Checker, actor: dict, path) -> list[tuple[dict, tuple]]:
