@@ -1,4 +1,5 @@
-"""The camera's sensor: auto exposure, optical blur, read noise, 8-bit quantisation, compression.
+"""The camera's sensor: auto exposure, optical blur, read noise, 8-bit quantisation, Bayer
+mosaic, compression.
 
 Plain Python (numpy, OpenCV). Input is the renderer's linear RGB; output the 8-bit sRGB
 frame stored as PNG. Noise is drawn per frame from the scene seed (stream "sensor").
@@ -45,7 +46,27 @@ def expose(linear_rgb: np.ndarray, sensor: dict, exposure_ev: float, gain: float
         rng = rng_for(seed, "sensor", frame)
         levels = levels + rng.standard_normal(levels.shape, dtype=np.float32) * np.float32(sensor["noise_sigma"])
     out = np.clip(np.rint(levels), 0, 255).astype(np.uint8)
+    if sensor["bayer_mosaic"]:
+        out = demosaic(bayer_mosaic(out))
     if sensor["jpeg_quality"] is not None:
         ok, data = cv2.imencode(".jpg", out[..., ::-1], [cv2.IMWRITE_JPEG_QUALITY, sensor["jpeg_quality"]])
         out = cv2.imdecode(data, cv2.IMREAD_COLOR)[..., ::-1]
     return np.ascontiguousarray(out)
+
+
+def bayer_mosaic(rgb: np.ndarray) -> np.ndarray:
+    """(H, W, 3) uint8 RGB -> (H, W) uint8 raw frame through an RGGB filter: R at (even row,
+    even column), G at (even, odd) and (odd, even), B at (odd, odd)."""
+    raw = np.empty(rgb.shape[:2], np.uint8)
+    raw[0::2, 0::2] = rgb[0::2, 0::2, 0]
+    raw[0::2, 1::2] = rgb[0::2, 1::2, 1]
+    raw[1::2, 0::2] = rgb[1::2, 0::2, 1]
+    raw[1::2, 1::2] = rgb[1::2, 1::2, 2]
+    return raw
+
+
+def demosaic(raw: np.ndarray) -> np.ndarray:
+    """RGGB raw frame -> (H, W, 3) uint8 RGB by bilinear interpolation. OpenCV names Bayer
+    patterns by the second row's first two pixels, so RGGB is its BayerBG; its ...2BGR
+    output order is reversed to RGB by asking for ...2RGB."""
+    return cv2.cvtColor(raw, cv2.COLOR_BayerBG2RGB)

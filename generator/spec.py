@@ -162,6 +162,8 @@ SCHEMA: dict = {
         "noise_sigma": Field(NUMBER, 1.5, min=0, max=50, help="Gaussian read noise, 8-bit levels"),
         "blur_sigma_px": Field(NUMBER, 0.5, min=0, max=10,
                                help="Gaussian optical blur (0.5: edge widths like real drone frames, docs/realism.md)"),
+        "bayer_mosaic": Field(BOOLEAN, False, help="one colour per pixel through an RGGB filter, demosaiced bilinearly "
+                              "(a single-chip colour camera such as the Firefly MV)"),
         "jpeg_quality": Field(INTEGER, min=1, max=100, nullable=True, help="compression artefacts; null: none"),
     },
     "render": {

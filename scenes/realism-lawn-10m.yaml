@@ -10,6 +10,7 @@ light: {preset: overcast}
 camera: {sensor: firefly_mv, fps: 15, gimbal_pitch_deg: -60}
 flight: {mode: hover, a: [0.0, -5.8], altitude_m: 10, heading_deg: 90}
 shake: {level: low}
+sensor: {bayer_mosaic: true, jpeg_quality: 90}   # docs/realism.md, "The drone camera's sensor"
 render: {preset: final, preview: false}
 actors:
   - id: 1

@@ -24,3 +24,7 @@ world:
   wind: {strength: 0.8}
 light: {preset: overcast, sun_elevation_deg: 72.0, sun_azimuth_deg: 180.0}
 shake: {level: low}
+# The paper's Firefly MV is a single-chip colour camera: a Bayer mosaic, then JPEG at 90 as on
+# a video link (person FAST-30 14.9 against 12.1 on ../shared/real/uav-lawn, 25.6 without;
+# docs/realism.md, "The drone camera's sensor").
+sensor: {bayer_mosaic: true, jpeg_quality: 90}
