@@ -5,9 +5,60 @@
 #include <opencv2/video/tracking.hpp>
 
 namespace refdet {
+namespace {
+
+std::vector<cv::Point2f> points_of(const std::vector<cv::KeyPoint>& keypoints) {
+    std::vector<cv::Point2f> corners;
+    corners.reserve(keypoints.size());
+    for (const auto& k : keypoints) corners.push_back(k.pt);
+    return corners;
+}
+
+// strongest (ours): strongest first, ties broken by position, a total order, so selecting
+// the best max_features and sorting only those gives the same list as sorting everything.
+class StrongestFirst final : public CornerOrder {
+public:
+    const char* name() const override { return "strongest"; }
+    std::vector<cv::Point2f> select(std::vector<cv::KeyPoint> keypoints, int max_features) const override {
+        const auto stronger = [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
+            if (a.response != b.response) return a.response > b.response;
+            if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
+            return a.pt.x < b.pt.x;
+        };
+        if (static_cast<int>(keypoints.size()) > max_features) {
+            std::nth_element(keypoints.begin(), keypoints.begin() + max_features, keypoints.end(), stronger);
+            keypoints.resize(max_features);
+        }
+        std::sort(keypoints.begin(), keypoints.end(), stronger);
+        return points_of(keypoints);
+    }
+};
+
+// library: libstdc++'s std::sort of FAST's output by response alone (ties keep whatever
+// order introsort leaves), only when there are too many; else FAST's own order.
+class LibrarySort final : public CornerOrder {
+public:
+    const char* name() const override { return "library"; }
+    std::vector<cv::Point2f> select(std::vector<cv::KeyPoint> keypoints, int max_features) const override {
+        if (static_cast<int>(keypoints.size()) > max_features) {
+            std::sort(keypoints.begin(), keypoints.end(),
+                      [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
+            keypoints.resize(max_features);
+        }
+        return points_of(keypoints);
+    }
+};
+
+}  // namespace
+
+std::unique_ptr<const CornerOrder> make_corner_order(const Params& params) {
+    if (params.corner_order == "strongest") return std::make_unique<StrongestFirst>();
+    if (params.corner_order == "library") return std::make_unique<LibrarySort>();
+    throw unknown_choice("corner_order", params.corner_order);
+}
 
 FeatureTracker::FeatureTracker(const Params& params, bool reuse_pyramid)
-    : params_(params), reuse_pyramid_(reuse_pyramid) {}
+    : params_(params), reuse_pyramid_(reuse_pyramid), corner_order_(make_corner_order(params)) {}
 
 void FeatureTracker::reset() {
     prev_grey_.release();
@@ -28,35 +79,7 @@ std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) const {
         if (params_.fast_min_threshold == 0 || enough || threshold <= params_.fast_min_threshold) break;
         threshold = std::max(params_.fast_min_threshold, threshold / 2);
     }
-    if (params_.corner_order == "library") {
-        // The library's selection: libstdc++'s std::sort of FAST's output by response
-        // alone (ties keep whatever order introsort leaves), only when there are too many.
-        if (static_cast<int>(keypoints.size()) > params_.max_features) {
-            std::sort(keypoints.begin(), keypoints.end(),
-                      [](const cv::KeyPoint& a, const cv::KeyPoint& b) { return a.response > b.response; });
-            keypoints.resize(params_.max_features);
-        }
-        std::vector<cv::Point2f> corners;
-        corners.reserve(keypoints.size());
-        for (const auto& k : keypoints) corners.push_back(k.pt);
-        return corners;
-    }
-    // Strongest first; ties broken by position, a total order, so selecting the best
-    // max_features and sorting only those gives the same list as sorting everything.
-    const auto stronger = [](const cv::KeyPoint& a, const cv::KeyPoint& b) {
-        if (a.response != b.response) return a.response > b.response;
-        if (a.pt.y != b.pt.y) return a.pt.y < b.pt.y;
-        return a.pt.x < b.pt.x;
-    };
-    if (static_cast<int>(keypoints.size()) > params_.max_features) {
-        std::nth_element(keypoints.begin(), keypoints.begin() + params_.max_features, keypoints.end(), stronger);
-        keypoints.resize(params_.max_features);
-    }
-    std::sort(keypoints.begin(), keypoints.end(), stronger);
-    std::vector<cv::Point2f> corners;
-    corners.reserve(keypoints.size());
-    for (const auto& k : keypoints) corners.push_back(k.pt);
-    return corners;
+    return corner_order_->select(std::move(keypoints), params_.max_features);
 }
 
 FeatureMatches FeatureTracker::track(const cv::Mat& grey) {

@@ -1,6 +1,7 @@
 // Stages 1-2: FAST corners in the current grey frame, pyramidal Lucas-Kanade from the
 // previous frame's corners into the current frame.
 #pragma once
+#include <memory>
 #include <vector>
 #include <opencv2/core.hpp>
 
@@ -12,6 +13,18 @@ struct FeatureMatches {
     std::vector<cv::Point2f> prev;  // frame t-1 pixels
     std::vector<cv::Point2f> cur;   // frame t pixels, same index = same feature
 };
+
+// corner_order: which of FAST's corners are kept, in which order. Strategies are picked once,
+// from Params, when the stage is built; each one's name() is the params value it implements.
+class CornerOrder {
+public:
+    virtual ~CornerOrder() = default;
+    virtual const char* name() const = 0;
+    // At most max_features of `keypoints` (FAST's output, in its order), as points.
+    virtual std::vector<cv::Point2f> select(std::vector<cv::KeyPoint> keypoints, int max_features) const = 0;
+};
+// The strategy for params.corner_order; throws ConfigError for an unknown value.
+std::unique_ptr<const CornerOrder> make_corner_order(const Params& params);
 
 class FeatureTracker {
 public:
@@ -27,6 +40,7 @@ private:
 
     const Params& params_;
     bool reuse_pyramid_;
+    std::unique_ptr<const CornerOrder> corner_order_;
     cv::Mat prev_grey_;
     std::vector<cv::Mat> prev_pyramid_;
     std::vector<cv::Point2f> prev_corners_;

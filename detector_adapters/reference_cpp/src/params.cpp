@@ -115,6 +115,10 @@ void require(bool condition, const string& origin, const string& key, const stri
 
 }  // namespace
 
+ConfigError unknown_choice(const string& key, const string& value) {
+    return ConfigError("key '" + key + "': unknown value '" + value + "'");
+}
+
 void Params::validate(const string& where) const {
     require_one_of(where, "corner_order", corner_order, {"strongest", "library"});
     require_one_of(where, "motion_accumulation", motion_accumulation, {"16bit", "8bit_signed"});

@@ -25,6 +25,11 @@ struct ConfigError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+// What a stage's strategy factory throws for an enumeration value it has no strategy for
+// (what() reads "key 'k': unknown value 'v'"); validate() refuses such values first, this
+// guards Params set in code.
+ConfigError unknown_choice(const std::string& key, const std::string& value);
+
 // Applies "key = value" lines (# comments, blank lines allowed) onto `params`; a line
 // `preset = NAME` applies that preset's lines at that point (so a preset can build on
 // another). `origin` names the text in errors (a file path or "preset:NAME").
