@@ -5,9 +5,39 @@
 #include <opencv2/imgproc.hpp>
 
 namespace refdet {
+namespace {
+
+// 16bit (the library's opencv-3.0 branch): the sum as it is, no saturation.
+class Sum16Bit final : public MotionAccumulation {
+public:
+    const char* name() const override { return "16bit"; }
+    void mean(const cv::Mat& sum, int count, cv::Mat& mean) const override {
+        sum.convertTo(mean, CV_8U, 1.0 / static_cast<double>(count));
+    }
+};
+
+// 8bit_signed (the library as written): it accumulated into CV_8S, so the sum saturates at
+// 127. The diffs are non-negative, so clamping the exact sum once equals saturating every add.
+class Sum8BitSigned final : public MotionAccumulation {
+public:
+    const char* name() const override { return "8bit_signed"; }
+    void mean(const cv::Mat& sum, int count, cv::Mat& mean) const override {
+        cv::Mat saturated;
+        cv::min(sum, 127, saturated);
+        saturated.convertTo(mean, CV_8U, 1.0 / static_cast<double>(count));
+    }
+};
+
+}  // namespace
+
+std::unique_ptr<const MotionAccumulation> make_motion_accumulation(const Params& params) {
+    if (params.motion_accumulation == "16bit") return std::make_unique<Sum16Bit>();
+    if (params.motion_accumulation == "8bit_signed") return std::make_unique<Sum8BitSigned>();
+    throw unknown_choice("motion_accumulation", params.motion_accumulation);
+}
 
 MotionImage::MotionImage(const Params& params, bool use_integral)
-    : params_(params), use_integral_(use_integral) {}
+    : params_(params), use_integral_(use_integral), accumulation_(make_motion_accumulation(params)) {}
 
 void MotionImage::update(const cv::Mat& grey_t, const cv::Mat& grey_prev, const cv::Matx33d& t_to_prev) {
     cv::Mat diff;
@@ -39,23 +69,10 @@ void MotionImage::update(const cv::Mat& grey_t, const cv::Mat& grey_prev, const 
         sum_ = cv::Mat::zeros(diff.size(), CV_16U);
         for (const auto& d : history_) cv::add(sum_, d, sum_, cv::noArray(), CV_16U);
     }
-    mean_of_history();
+    accumulation_->mean(sum_, static_cast<int>(history_.size()), motion_);
     if (params_.motion_blur_ksize > 1)
         cv::blur(motion_, motion_, cv::Size(params_.motion_blur_ksize, params_.motion_blur_ksize));
     if (use_integral_) cv::integral(motion_, integral_, CV_32S);
-}
-
-void MotionImage::mean_of_history() {
-    const double scale = 1.0 / static_cast<double>(history_.size());
-    if (params_.motion_accumulation == "16bit") {
-        sum_.convertTo(motion_, CV_8U, scale);
-        return;
-    }
-    // 8bit_signed: the library accumulated into CV_8S, so the sum saturates at 127. The
-    // diffs are non-negative, so clamping the exact sum once equals saturating every add.
-    cv::Mat saturated;
-    cv::min(sum_, 127, saturated);
-    saturated.convertTo(motion_, CV_8U, scale);
 }
 
 double MotionImage::at(const cv::Point2d& p) const {

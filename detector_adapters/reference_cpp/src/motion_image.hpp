@@ -4,12 +4,25 @@
 // the last K thresholded diffs (not re-registered), then an optional box blur; D is CV_8U.
 #pragma once
 #include <deque>
+#include <memory>
 #include <opencv2/core.hpp>
 
 #include "geometry.hpp"
 #include "params.hpp"
 
 namespace refdet {
+
+// motion_accumulation: how the CV_16U sum of the last K thresholded diffs becomes their
+// CV_8U mean. Picked once, from Params, when the stage is built; name() is its params value.
+class MotionAccumulation {
+public:
+    virtual ~MotionAccumulation() = default;
+    virtual const char* name() const = 0;
+    // mean = sum / count as CV_8U (rounded, saturated), after this accumulation's own rules.
+    virtual void mean(const cv::Mat& sum, int count, cv::Mat& mean) const = 0;
+};
+// The strategy for params.motion_accumulation; throws ConfigError for an unknown value.
+std::unique_ptr<const MotionAccumulation> make_motion_accumulation(const Params& params);
 
 class MotionImage {
 public:
@@ -27,11 +40,9 @@ public:
     double mean_in(const Box& box_prev) const;
 
 private:
-    // motion_ = the sum of history_ / its length (saturated first for 8bit_signed).
-    void mean_of_history();
-
     const Params& params_;
     bool use_integral_;
+    std::unique_ptr<const MotionAccumulation> accumulation_;
     std::deque<cv::Mat> history_;  // thresholded diffs, newest last
     cv::Mat sum_;  // CV_16U sum of history_
     cv::Mat motion_, integral_;
