@@ -6,40 +6,102 @@
 #include "dbscan.hpp"
 
 namespace refdet {
+namespace {
 
-SalientDetector::SalientDetector(const Params& params, bool brute_force)
-    : params_(params), brute_force_(brute_force) {}
-
-std::vector<cv::Point2d> SalientDetector::normalised(const std::vector<cv::Point2f>& pts,
-                                                     cv::Size frame) const {
-    double x_min = 0, y_min = 0, x_range = frame.width, y_range = frame.height;
-    if (params_.dbscan_normalise == "minmax" && !pts.empty()) {
-        double x_max = pts[0].x, y_max = pts[0].y;
-        x_min = pts[0].x;
-        y_min = pts[0].y;
-        for (const auto& p : pts) {
-            x_min = std::min<double>(x_min, p.x);
-            y_min = std::min<double>(y_min, p.y);
-            x_max = std::max<double>(x_max, p.x);
-            y_max = std::max<double>(y_max, p.y);
-        }
-        x_range = x_max > x_min ? x_max - x_min : 1.0;
-        y_range = y_max > y_min ? y_max - y_min : 1.0;
-    }
+// Each point as ((x - x_min) / x_range, (y - y_min) / y_range).
+std::vector<cv::Point2d> scaled(const std::vector<cv::Point2f>& pts, double x_min, double y_min,
+                                double x_range, double y_range) {
     std::vector<cv::Point2d> out;
     out.reserve(pts.size());
     for (const auto& p : pts) out.emplace_back((p.x - x_min) / x_range, (p.y - y_min) / y_range);
     return out;
 }
 
-bool SalientDetector::keep(const Box& b, double mean_motion) const {
-    if (mean_motion < params_.box_min_mean_motion) return false;
-    if (params_.box_size_test == "sides")
+// minmax (library): per axis, min-max over the frame's points (a range of 0 counts as 1).
+class MinMaxNormalisation final : public PointNormalisation {
+public:
+    const char* name() const override { return "minmax"; }
+    std::vector<cv::Point2d> apply(const std::vector<cv::Point2f>& pts, cv::Size) const override {
+        if (pts.empty()) return {};
+        double x_min = pts[0].x, y_min = pts[0].y, x_max = pts[0].x, y_max = pts[0].y;
+        for (const auto& p : pts) {
+            x_min = std::min<double>(x_min, p.x);
+            y_min = std::min<double>(y_min, p.y);
+            x_max = std::max<double>(x_max, p.x);
+            y_max = std::max<double>(y_max, p.y);
+        }
+        return scaled(pts, x_min, y_min, x_max > x_min ? x_max - x_min : 1.0, y_max > y_min ? y_max - y_min : 1.0);
+    }
+};
+
+// image (ours): x / W, y / H.
+class ImageNormalisation final : public PointNormalisation {
+public:
+    const char* name() const override { return "image"; }
+    std::vector<cv::Point2d> apply(const std::vector<cv::Point2f>& pts, cv::Size frame) const override {
+        return scaled(pts, 0, 0, frame.width, frame.height);
+    }
+};
+
+// area (paper, as it reads): S_min <= w * h <= S_max, S = W x H.
+class AreaTest final : public BoxSizeTest {
+public:
+    explicit AreaTest(const Params& params) : params_(params) {}
+    const char* name() const override { return "area"; }
+    bool fits(const Box& b) const override {
+        const double area = b.width() * b.height();
+        return area >= static_cast<double>(params_.box_min_w) * params_.box_min_h &&
+               area <= static_cast<double>(params_.box_max_w) * params_.box_max_h;
+    }
+
+private:
+    const Params& params_;
+};
+
+// sides (library): W_min <= w <= W_max and H_min <= h <= H_max.
+class SidesTest final : public BoxSizeTest {
+public:
+    explicit SidesTest(const Params& params) : params_(params) {}
+    const char* name() const override { return "sides"; }
+    bool fits(const Box& b) const override {
         return b.width() >= params_.box_min_w && b.height() >= params_.box_min_h &&
                b.width() <= params_.box_max_w && b.height() <= params_.box_max_h;
-    const double area = b.width() * b.height();
-    return area >= static_cast<double>(params_.box_min_w) * params_.box_min_h &&
-           area <= static_cast<double>(params_.box_max_w) * params_.box_max_h;
+    }
+
+private:
+    const Params& params_;
+};
+
+}  // namespace
+
+std::unique_ptr<const PointNormalisation> make_point_normalisation(const Params& params) {
+    if (params.dbscan_normalise == "minmax") return std::make_unique<MinMaxNormalisation>();
+    if (params.dbscan_normalise == "image") return std::make_unique<ImageNormalisation>();
+    throw unknown_choice("dbscan_normalise", params.dbscan_normalise);
+}
+
+std::unique_ptr<const BoxSizeTest> make_box_size_test(const Params& params) {
+    if (params.box_size_test == "area") return std::make_unique<AreaTest>(params);
+    if (params.box_size_test == "sides") return std::make_unique<SidesTest>(params);
+    throw unknown_choice("box_size_test", params.box_size_test);
+}
+
+Metric dbscan_metric_of(const Params& params) {
+    if (params.dbscan_metric == "l1") return Metric::L1;
+    if (params.dbscan_metric == "l2") return Metric::L2;
+    throw unknown_choice("dbscan_metric", params.dbscan_metric);
+}
+
+SalientDetector::SalientDetector(const Params& params, bool brute_force)
+    : params_(params),
+      brute_force_(brute_force),
+      normalisation_(make_point_normalisation(params)),
+      size_test_(make_box_size_test(params)),
+      metric_(dbscan_metric_of(params)) {}
+
+bool SalientDetector::keep(const Box& b, double mean_motion) const {
+    if (mean_motion < params_.box_min_mean_motion) return false;
+    return size_test_->fits(b);
 }
 
 bool SalientDetector::moving(const cv::Point2f& p, const EgoMotion& motion, const MotionImage& d) const {
@@ -70,12 +132,10 @@ std::vector<int> SalientDetector::cluster(const std::vector<cv::Point2f>& points
         options.eps = *eps_px;
         return dbscan(pixels, options);
     }
-    const std::vector<cv::Point2d> normalised_points = normalised(points, frame);
-    options.metric = params_.dbscan_metric == "l1" ? Metric::L1 : Metric::L2;
+    const std::vector<cv::Point2d> normalised_points = normalisation_->apply(points, frame);
+    options.metric = metric_;
     options.eps = params_.dbscan_eps_rescale ? rescaled_eps(normalised_points, params_.dbscan_eps, options.metric)
                                              : params_.dbscan_eps;
-    options.min_points = params_.dbscan_min_points;
-    options.use_grid = !brute_force_;
     return dbscan(normalised_points, options);
 }
 

@@ -4,9 +4,11 @@
 // motion per pixel D_avg (Eq. 1), and only then inflate the kept box (box_inflate_w/h).
 // D^t is read at a point mapped into frame t-1.
 #pragma once
+#include <memory>
 #include <optional>
 #include <vector>
 
+#include "dbscan.hpp"
 #include "ego_motion.hpp"
 #include "feature_tracker.hpp"
 #include "geometry.hpp"
@@ -19,6 +21,32 @@ struct Observation {
     Box box;             // frame t pixels
     double mean_motion;  // D_avg of the box (Eq. 1)
 };
+
+// The stage's swappable decisions, each picked once, from Params, when the stage is built;
+// name() is the params value a strategy implements. Factories throw ConfigError for an
+// unknown value.
+
+// dbscan_normalise: the coordinates DBSCAN sees for the frame t points.
+class PointNormalisation {
+public:
+    virtual ~PointNormalisation() = default;
+    virtual const char* name() const = 0;
+    virtual std::vector<cv::Point2d> apply(const std::vector<cv::Point2f>& points, cv::Size frame) const = 0;
+};
+std::unique_ptr<const PointNormalisation> make_point_normalisation(const Params& params);
+
+// box_size_test: whether a fitted box (before inflation) has an object's size; the limits
+// are read from the Params the strategy was made with.
+class BoxSizeTest {
+public:
+    virtual ~BoxSizeTest() = default;
+    virtual const char* name() const = 0;
+    virtual bool fits(const Box& box) const = 0;
+};
+std::unique_ptr<const BoxSizeTest> make_box_size_test(const Params& params);
+
+// dbscan_metric as DBSCAN's enumeration.
+Metric dbscan_metric_of(const Params& params);
 
 class SalientDetector {
 public:
@@ -42,12 +70,14 @@ private:
     std::vector<cv::Point2f> candidates(const FeatureMatches& matches, const EgoMotion& motion,
                                         const MotionImage& d) const;
     std::vector<int> cluster(const std::vector<cv::Point2f>& points, cv::Size frame, std::optional<double> eps_px) const;
-    std::vector<cv::Point2d> normalised(const std::vector<cv::Point2f>& pts, cv::Size frame) const;
     bool moving(const cv::Point2f& p_t, const EgoMotion& motion, const MotionImage& d) const;
     bool keep(const Box& box, double mean_motion) const;
 
     const Params& params_;
     bool brute_force_;
+    std::unique_ptr<const PointNormalisation> normalisation_;
+    std::unique_ptr<const BoxSizeTest> size_test_;
+    Metric metric_;
 };
 
 }  // namespace refdet

@@ -338,8 +338,9 @@ void test_box_tests_before_inflation() {
               std::abs(kept->box.y0 - 22.5) < 1e-9 && std::abs(kept->box.y1 - 97.5) < 1e-9,
           "inflated 75 % in width, 50 % in height, centred");
     p.box_min_mean_motion = 0.01;
-    p.box_size_test = "area";  // the paper's reading: 4x20 = 80 px >= 5x10
-    check(salient.observe(Box{50, 40, 54, 60}, still, d, frame).has_value(), "area test keeps 4x20");
+    p.box_size_test = "area";  // the paper's reading: 4x20 = 80 px >= 5x10; chosen when the stage is built
+    const SalientDetector area(p, false);
+    check(area.observe(Box{50, 40, 54, 60}, still, d, frame).has_value(), "area test keeps 4x20");
 }
 
 void test_motion_sum_saturation() {
