@@ -1,7 +1,10 @@
 // The detector of Fig. 2: one object owning one instance of every stage, fed frames in
 // order. Time advances by (frame index difference) / fps, never by the wall clock. N (the
 // window, the homography ring and each track's history) is history_frames when set, else
-// round(window_seconds * fps).
+// round(window_seconds * fps). Each stage picks its strategies (one per enumeration
+// parameter: corner_order, motion_accumulation, dbscan_normalise, dbscan_metric,
+// box_size_test, kalman_model, kalman_anchor, assign_to, new_tracks) once, when it is built,
+// so the per-frame code compares no strings; changing Params after that does not swap them.
 #pragma once
 #include <optional>
 #include <string>
