@@ -4,7 +4,8 @@
 // (closed forms), the homography chain (composition and LMedS estimation with outliers),
 // the box tests before inflation, the motion sum's saturation, the FAST threshold, the
 // window length, the Kalman step after skipped frames, the track timeout, the library's corner order, LK matches outside the
-// frame, integer boxes, which observations start tracks, the symmetry test on level views, and the presets. Exit status 0 = all passed.
+// frame, integer boxes, which observations start tracks, the symmetry test on level views, the presets,
+// and the stage strategies each enumeration value picks at construction. Exit status 0 = all passed.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -643,6 +644,151 @@ void test_presets() {
     check(threw, "unknown included preset names file and line");
 }
 
+
+// Every value validate() accepts for `key` picks the strategy named after it; an unknown value
+// is refused by the config, as before, and by the factory when Params are set in code.
+void check_choice(const std::string& key, std::string Params::*field, std::initializer_list<const char*> values,
+                  const std::function<std::string(const Params&)>& picked) {
+    for (const char* value : values) {
+        Params p;
+        apply_setting(p, key + "=" + value);
+        check(picked(p) == value, key + " = " + value + " picks the " + value + " strategy");
+    }
+    Params p;
+    bool refused = false;
+    try {
+        apply_setting(p, key + "=nope");
+    } catch (const ConfigError& e) {
+        refused = std::string(e.what()).find("key '" + key + "': must be one of") != std::string::npos;
+    }
+    check(refused, key + " = nope: refused by the config");
+    p.*field = "nope";
+    refused = false;
+    try {
+        picked(p);
+    } catch (const ConfigError& e) {
+        refused = std::string(e.what()) == "key '" + key + "': unknown value 'nope'";
+    }
+    check(refused, key + " = nope set in code: refused by the factory");
+}
+
+void test_strategies_from_params() {
+    check_choice("corner_order", &Params::corner_order, {"strongest", "library"},
+                 [](const Params& p) { return make_corner_order(p)->name(); });
+    check_choice("motion_accumulation", &Params::motion_accumulation, {"16bit", "8bit_signed"},
+                 [](const Params& p) { return make_motion_accumulation(p)->name(); });
+    check_choice("dbscan_normalise", &Params::dbscan_normalise, {"minmax", "image"},
+                 [](const Params& p) { return make_point_normalisation(p)->name(); });
+    check_choice("dbscan_metric", &Params::dbscan_metric, {"l1", "l2"},
+                 [](const Params& p) { return dbscan_metric_of(p) == Metric::L1 ? "l1" : "l2"; });
+    check_choice("box_size_test", &Params::box_size_test, {"area", "sides"},
+                 [](const Params& p) { return make_box_size_test(p)->name(); });
+    check_choice("kalman_model", &Params::kalman_model, {"acceleration", "velocity"},
+                 [](const Params& p) { return make_kalman_model(p)->name(); });
+    check_choice("kalman_anchor", &Params::kalman_anchor, {"centre", "top_left"},
+                 [](const Params& p) { return make_kalman_anchor(p)->name(); });
+    check_choice("assign_to", &Params::assign_to, {"prediction", "last_box"},
+                 [](const Params& p) { return make_assignment_reference(p)->name(); });
+    check_choice("new_tracks", &Params::new_tracks, {"unmatched", "outside_gate"},
+                 [](const Params& p) { return make_assignment_policy(p)->name(); });
+    // The defaults are the paper's strategies.
+    const Params paper;
+    check(std::string(make_corner_order(paper)->name()) == "strongest" &&
+              std::string(make_kalman_model(paper)->name()) == "acceleration" &&
+              std::string(make_assignment_policy(paper)->name()) == "unmatched",
+          "defaults pick the paper's strategies");
+}
+
+// A stage built from an unknown value throws at construction, not on a frame.
+void test_stages_refuse_unknown_values() {
+    const auto throws = [](const std::function<void()>& build) {
+        try {
+            build();
+        } catch (const ConfigError&) {
+            return true;
+        }
+        return false;
+    };
+    Params a, b, c, d;
+    a.corner_order = "nope";
+    b.motion_accumulation = "nope";
+    c.box_size_test = "nope";
+    d.new_tracks = "nope";
+    check(throws([&a] { FeatureTracker(a, true); }), "FeatureTracker refuses corner_order nope");
+    check(throws([&b] { MotionImage(b, true); }), "MotionImage refuses motion_accumulation nope");
+    check(throws([&c] { SalientDetector(c, false); }), "SalientDetector refuses box_size_test nope");
+    check(throws([&d] { TrackBank(d, 100); }), "TrackBank refuses new_tracks nope");
+    check(throws([&d] { Pipeline(d, 25.0, {}); }), "Pipeline refuses new_tracks nope");
+    check(!throws([] { Pipeline(Params(), 25.0, {}); }), "Pipeline builds from the defaults");
+}
+
+void test_kalman_strategies() {
+    Params p;
+    const auto acceleration = make_kalman_model(p);
+    p.kalman_model = "velocity";
+    const auto velocity = make_kalman_model(p);
+    check(acceleration->state_size() == 8 && acceleration->size_index() == 6 && velocity->state_size() == 6 &&
+              velocity->size_index() == 4,
+          "kalman models: x y vx vy ax ay w h, x y vx vy w h");
+    const cv::Mat fa = acceleration->transition(0.5), fv = velocity->transition(0.5);
+    check(fa.rows == 8 && fa.at<double>(0, 2) == 0.5 && fa.at<double>(0, 4) == 0.125 && fa.at<double>(2, 4) == 0.5 &&
+              fa.at<double>(7, 7) == 1,
+          "acceleration transition over 0.5 s");
+    check(fv.rows == 6 && fv.at<double>(1, 3) == 0.5 && cv::countNonZero(fv) == 8, "velocity transition over 0.5 s");
+    const Box b{10, 20, 30, 60};
+    const auto centre = make_kalman_anchor(Params());
+    p.kalman_anchor = "top_left";
+    const auto top_left = make_kalman_anchor(p);
+    const Box from_centre = centre->box(20, 40, 20, 40), from_corner = top_left->box(10, 20, 20, 40);
+    check(centre->position(b) == cv::Point2d(20, 40) && top_left->position(b) == cv::Point2d(10, 20),
+          "anchors: the box's centre, its top-left corner");
+    check(from_centre.x0 == 10 && from_centre.y1 == 60 && from_corner.x0 == 10 && from_corner.y1 == 60,
+          "anchors: the box back from its anchor and size");
+}
+
+void test_assignment_reference() {
+    Params p;
+    MotionImage d(p, true);
+    make_block_motion(d);
+    TrackBank bank(p, 100);
+    bank.update({{Box{50, 40, 80, 90}, 200}}, cv::Matx33d::eye(), 0.04, d);
+    Track moved = bank.tracks()[0];
+    moved.last_box = Box{1, 2, 3, 4};
+    const Box predicted = make_assignment_reference(p)->box(bank, moved);
+    p.assign_to = "last_box";
+    const Box last = make_assignment_reference(p)->box(bank, moved);
+    check(predicted.x0 == bank.box_of(moved).x0 && predicted.y1 == bank.box_of(moved).y1,
+          "assign_to prediction: the state's box");
+    check(last.x0 == 1 && last.y1 == 4, "assign_to last_box: the box after the previous frame");
+}
+
+// The assignment policies on hand-made costs (gate 100).
+void test_assignment_policies() {
+    Params p;
+    const auto unmatched = make_assignment_policy(p);
+    p.new_tracks = "outside_gate";
+    const auto outside_gate = make_assignment_policy(p);
+    const std::vector<Fate> all_start(2, Fate::StartsTrack);
+    check(unmatched->match({}, 2, 100).fate == all_start && outside_gate->match({}, 2, 100).fate == all_start,
+          "no tracks: every observation starts one");
+    // One track; observations at 12 (matched), 30 (within the gate, unmatched), 250 (outside it).
+    const CostMatrix one = {{12, 30, 250}};
+    const Matching u = unmatched->match(one, 3, 100), g = outside_gate->match(one, 3, 100);
+    check(u.observation_of_track == std::vector<int>({0}) && g.observation_of_track == std::vector<int>({0}),
+          "both policies match the track to its nearest observation");
+    check(u.fate == std::vector<Fate>({Fate::Used, Fate::StartsTrack, Fate::StartsTrack}),
+          "unmatched: every other observation starts a track");
+    check(g.fate == std::vector<Fate>({Fate::Used, Fate::Unused, Fate::StartsTrack}),
+          "outside_gate: only the one outside the gate starts a track");
+    // Tracks 0 and 1 reach only observation 0; track 2 reaches 1 and 2. The assignment pairs
+    // track 1 above the gate (with observation 2): not matched, and the library starts a track.
+    const CostMatrix forced = {{10, 200, 200}, {20, 200, 200}, {200, 30, 40}};
+    const Matching f = outside_gate->match(forced, 3, 100);
+    check(f.observation_of_track == std::vector<int>({0, -1, 1}) &&
+              f.fate == std::vector<Fate>({Fate::Used, Fate::Used, Fate::StartsTrack}),
+          "outside_gate: an observation paired above the gate starts a track");
+}
+
 }  // namespace
 
 int main() {
@@ -666,6 +812,11 @@ int main() {
     test_symmetry_on_level_views();
     test_upper_motion_from_above_only();
     test_presets();
+    test_strategies_from_params();
+    test_stages_refuse_unknown_values();
+    test_kalman_strategies();
+    test_assignment_reference();
+    test_assignment_policies();
     std::printf("%d checks, %d failures\n", checks, failures);
     return failures == 0 ? 0 : 1;
 }
