@@ -362,11 +362,12 @@ def _resolve_actors(doc: SpecDocument, spec: dict) -> list:
 
 
 def distractor_actions(actors: list) -> list[str]:
-    """Sorted actions of the people who never give the signal (wave_both): the distractors."""
+    """Sorted actions of the people who never give the signal: the distractors."""
+    from generator.humans.actions import SIGNAL_ACTIONS       # actors exist only with the people plug-in
     actions = set()
     for actor in actors:
         performed = {segment["action"] for segment in actor.get("timeline", [])}
-        if "wave_both" not in performed:
+        if not performed & SIGNAL_ACTIONS:
             actions |= performed
     return sorted(actions)
 

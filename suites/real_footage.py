@@ -21,6 +21,7 @@ from clipformat.writer import finish_clip_folder, partial_dir
 from suites.export.ava import ACTIONS
 from suites.model import CLIP_ID_PATTERN, Suite, SuiteClip, Versions
 from generator import assets
+from generator.humans.actions import SIGNAL_ACTIONS
 from clipformat.yaml_loader import SpecDocument, SpecError, load_yaml
 
 FORMAT = "wavebench-real/1"
@@ -195,7 +196,7 @@ def real_annotations(clip: SuiteClip, fps: float, count: int, size: tuple) -> di
         if row["frame"] < count:
             per_frame.setdefault(row["frame"], []).append(row)
     gesture = spec["gesture"] or {}
-    start, end = gesture.get("start_s", 0.0 if spec["action"] == "wave_both" else None), gesture.get("end_s")
+    start, end = gesture.get("start_s", 0.0 if spec["action"] in SIGNAL_ACTIONS else None), gesture.get("end_s")
     frames = []
     for index in range(count):
         time_s = index / fps
@@ -216,7 +217,7 @@ def real_annotations(clip: SuiteClip, fps: float, count: int, size: tuple) -> di
 
 
 def _person(row: dict, gesture_window: bool) -> dict:
-    signalling = row["action"] == "wave_both" and gesture_window
+    signalling = row["action"] in SIGNAL_ACTIONS and gesture_window
     return {"id": row["person"], "action": row["action"], "box_visible": row["box"], "box_amodal": row["box"],
             "box_upper": row["upper"], "hands": row["hands"], "visible_fraction": None,
             "gesture_active": signalling, "gesture_rate_hz": None}

@@ -155,6 +155,9 @@ ACTIONS: dict[str, Action] = {a.name: a for a in (
     Action("arm_circles", 1.0, (0.3, 3.0), 25.0, (5.0, 45.0), pose_arm_circles),
     Action("clap", 2.0, (0.5, 4.0), 35.0, (10.0, 60.0), pose_clap),
 )}
+# The actions that are the signal (Action.gesture); adapters know it as SIGNAL_ACTION
+# (detector_adapters/signalling.py), and tests/test_signal_vocabulary.py ties the two.
+SIGNAL_ACTIONS = frozenset(name for name, action in ACTIONS.items() if action.gesture)
 
 
 def gait_rate_hz(action: str, speed_mps: float) -> float:
