@@ -3,7 +3,8 @@
 # same clips as in uav-trials, so they share its cache entries.
 # Generated from Table IV of the paper (one clip per trial row): condition C1-C4 (location,
 # time of day, sky), altitude, subject (1 or 0) and distractors ((w) walking, (r) running).
-# Script (Sec. IV-B): distractors act the whole time, at least 4 m from the subject; the
+# Script (Sec. IV-B): distractors act the whole time, at least 4 m from the subject, crossing
+# the workspace at 60-90 degrees to the flight line (uav-trials says why); the
 # subject stands still during the first leg A->B and waves both arms from the start of the
 # return leg (t = 12 s). Tags keep the paper's number of tries and outcome.
 name: uav-trials-mini
@@ -29,7 +30,7 @@ clips:
       flight: {altitude_m: 10.0}
       actors:
         - {id: 1, position: [2.0, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
+        - {id: 2, action: walk, path: [[-7.0, -4.5], [-3.0, 4.5]]}
   - id: trial-04
     scene: bases/uav-c2.yaml
     tags: {trial: 4, condition: C2, subjects: 0, distractors: '2(r)', altitude_m: 10, paper_tries: null, paper_outcome: Success}
@@ -38,8 +39,8 @@ clips:
       duration: 24.0
       flight: {altitude_m: 10.0}
       actors:
-        - {id: 2, action: run, path: [[-7.0, -4.5], [7.0, -4.5]]}
-        - {id: 3, action: run, path: [[-7.0, 5.0], [7.0, 5.0]]}
+        - {id: 2, action: run, path: [[-7.0, -4.5], [-2.0, 5.0]]}
+        - {id: 3, action: run, path: [[6.5, 4.5], [6.5, -4.5]]}
   - id: trial-10
     scene: bases/uav-c3.yaml
     tags: {trial: 10, condition: C3, subjects: 1, distractors: '1(w)', altitude_m: 12, paper_tries: 2, paper_outcome: Success}
@@ -49,7 +50,7 @@ clips:
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [-2.8, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
+        - {id: 2, action: walk, path: [[7.0, -4.5], [3.0, 4.5]]}
   - id: trial-14
     scene: bases/uav-c3.yaml
     tags: {trial: 14, condition: C3, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 1, paper_outcome: Success}
@@ -59,7 +60,7 @@ clips:
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [2.0, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: run, path: [[-7.0, -4.5], [7.0, -4.5]]}
+        - {id: 2, action: run, path: [[-7.0, -4.5], [-2.0, 5.0]]}
   - id: trial-18
     scene: bases/uav-c4.yaml
     tags: {trial: 18, condition: C4, subjects: 1, distractors: '2(w)', altitude_m: 15, paper_tries: 4, paper_outcome: Failure}
@@ -69,5 +70,5 @@ clips:
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [0.0, 0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
-        - {id: 3, action: walk, path: [[-6.0, 5.0], [6.0, 5.0]]}
+        - {id: 2, action: walk, path: [[-7.0, -4.5], [-3.0, 4.5]]}
+        - {id: 3, action: walk, path: [[6.5, 4.5], [6.5, -4.5]]}

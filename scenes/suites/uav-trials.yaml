@@ -7,7 +7,10 @@
 # Generated from Table IV of the paper (one clip per trial row): condition C1-C4 (location,
 # time of day, sky), altitude, subject (1 or 0) and distractors ((w) walking, (r) running).
 # Script (Sec. IV-B): distractors act the whole time, on paths outside the subject's part of
-# the marked workspace (at least 4 m from the subject: layout.min_separation_m in the bases);
+# the marked workspace (at least 4 m from the subject: layout.min_separation_m in the bases),
+# crossing it at 60-90 degrees to the flight line on the side away from the subject: the
+# paper's distractors acted anywhere in the workspace, and a walker on a lane parallel to the
+# flight moves with the drone, so ego-motion cancellation sees him stand still;
 # the subject stands still during the first leg A->B and waves both arms from the start of
 # the return leg (t = 12 s). 30 fps as the paper's UAV stream (Table I): the detectors'
 # 4 s window holds 120 samples (at 15 fps it held 60, and the waver's periodicity test lost
@@ -36,7 +39,7 @@ clips:
       flight: {altitude_m: 10.0}
       actors:
         - {id: 1, position: [2.0, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
+        - {id: 2, action: walk, path: [[-7.0, -4.5], [-3.0, 4.5]]}
   - id: trial-03
     scene: bases/uav-c1.yaml
     tags: {trial: 3, condition: C1, subjects: 0, distractors: '1(w)', altitude_m: 10, paper_tries: null, paper_outcome: Success}
@@ -45,7 +48,7 @@ clips:
       duration: 24.0
       flight: {altitude_m: 10.0}
       actors:
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
+        - {id: 2, action: walk, path: [[-7.0, -4.5], [-3.0, 4.5]]}
   - id: trial-04
     scene: bases/uav-c2.yaml
     tags: {trial: 4, condition: C2, subjects: 0, distractors: '2(r)', altitude_m: 10, paper_tries: null, paper_outcome: Success}
@@ -54,8 +57,8 @@ clips:
       duration: 24.0
       flight: {altitude_m: 10.0}
       actors:
-        - {id: 2, action: run, path: [[-7.0, -4.5], [7.0, -4.5]]}
-        - {id: 3, action: run, path: [[-7.0, 5.0], [7.0, 5.0]]}
+        - {id: 2, action: run, path: [[-7.0, -4.5], [-2.0, 5.0]]}
+        - {id: 3, action: run, path: [[6.5, 4.5], [6.5, -4.5]]}
   - id: trial-05
     scene: bases/uav-c2.yaml
     tags: {trial: 5, condition: C2, subjects: 1, distractors: '1(w)', altitude_m: 12, paper_tries: 2, paper_outcome: Success}
@@ -65,7 +68,7 @@ clips:
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [-2.2, 0.2], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
+        - {id: 2, action: walk, path: [[7.0, -4.5], [3.0, 4.5]]}
   - id: trial-06
     scene: bases/uav-c2.yaml
     tags: {trial: 6, condition: C2, subjects: 1, distractors: '1(w)', altitude_m: 12, paper_tries: 4, paper_outcome: Failure}
@@ -75,7 +78,7 @@ clips:
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [0.0, 0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
+        - {id: 2, action: walk, path: [[-7.0, -4.5], [-3.0, 4.5]]}
   - id: trial-07
     scene: bases/uav-c2.yaml
     tags: {trial: 7, condition: C2, subjects: 1, distractors: '2(w)', altitude_m: 12, paper_tries: 3, paper_outcome: Failure}
@@ -85,8 +88,8 @@ clips:
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [1.8, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
-        - {id: 3, action: walk, path: [[-6.0, 5.0], [6.0, 5.0]]}
+        - {id: 2, action: walk, path: [[-7.0, -4.5], [-3.0, 4.5]]}
+        - {id: 3, action: walk, path: [[6.5, 4.5], [6.5, -4.5]]}
   - id: trial-08
     scene: bases/uav-c2.yaml
     tags: {trial: 8, condition: C2, subjects: 0, distractors: '1(w)', altitude_m: 12, paper_tries: null, paper_outcome: Success}
@@ -95,7 +98,7 @@ clips:
       duration: 24.0
       flight: {altitude_m: 12.0}
       actors:
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
+        - {id: 2, action: walk, path: [[-7.0, -4.5], [-3.0, 4.5]]}
   - id: trial-09
     scene: bases/uav-c2.yaml
     tags: {trial: 9, condition: C2, subjects: 1, distractors: 'none', altitude_m: 12, paper_tries: 1, paper_outcome: Success}
@@ -114,7 +117,7 @@ clips:
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [-2.8, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
+        - {id: 2, action: walk, path: [[7.0, -4.5], [3.0, 4.5]]}
   - id: trial-11
     scene: bases/uav-c3.yaml
     tags: {trial: 11, condition: C3, subjects: 1, distractors: '1(w)', altitude_m: 12, paper_tries: 4, paper_outcome: Failure}
@@ -124,7 +127,7 @@ clips:
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [0.8, 0.4], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
+        - {id: 2, action: walk, path: [[-7.0, -4.5], [-3.0, 4.5]]}
   - id: trial-12
     scene: bases/uav-c3.yaml
     tags: {trial: 12, condition: C3, subjects: 1, distractors: '1(w)', altitude_m: 12, paper_tries: 1, paper_outcome: Success}
@@ -134,7 +137,7 @@ clips:
       flight: {altitude_m: 12.0}
       actors:
         - {id: 1, position: [0.5, 0.0], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
+        - {id: 2, action: walk, path: [[-7.0, -4.5], [-3.0, 4.5]]}
   - id: trial-13
     scene: bases/uav-c3.yaml
     tags: {trial: 13, condition: C3, subjects: 0, distractors: '3(w)', altitude_m: 12, paper_tries: null, paper_outcome: Success}
@@ -143,9 +146,9 @@ clips:
       duration: 24.0
       flight: {altitude_m: 12.0}
       actors:
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
-        - {id: 3, action: walk, path: [[-6.0, 5.0], [6.0, 5.0]]}
-        - {id: 4, action: walk, path: [[6.5, -3.0], [6.5, 4.5]]}
+        - {id: 2, action: walk, path: [[-7.0, -4.5], [-3.0, 4.5]]}
+        - {id: 3, action: walk, path: [[6.5, 4.5], [6.5, -4.5]]}
+        - {id: 4, action: walk, path: [[-1.0, 5.0], [4.0, -4.5]]}
   - id: trial-14
     scene: bases/uav-c3.yaml
     tags: {trial: 14, condition: C3, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 1, paper_outcome: Success}
@@ -155,7 +158,7 @@ clips:
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [2.0, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: run, path: [[-7.0, -4.5], [7.0, -4.5]]}
+        - {id: 2, action: run, path: [[-7.0, -4.5], [-2.0, 5.0]]}
   - id: trial-15
     scene: bases/uav-c3.yaml
     tags: {trial: 15, condition: C3, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 2, paper_outcome: Success}
@@ -165,7 +168,7 @@ clips:
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [-0.5, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: run, path: [[-7.0, -4.5], [7.0, -4.5]]}
+        - {id: 2, action: run, path: [[7.0, -4.5], [2.0, 5.0]]}
   - id: trial-16
     scene: bases/uav-c3.yaml
     tags: {trial: 16, condition: C3, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 1, paper_outcome: Success}
@@ -175,7 +178,7 @@ clips:
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [1.2, 0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: run, path: [[-7.0, -4.5], [7.0, -4.5]]}
+        - {id: 2, action: run, path: [[-7.0, -4.5], [-2.0, 5.0]]}
   - id: trial-17
     scene: bases/uav-c3.yaml
     tags: {trial: 17, condition: C3, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 2, paper_outcome: Success}
@@ -185,7 +188,7 @@ clips:
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [-2.2, 0.2], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: run, path: [[-7.0, -4.5], [7.0, -4.5]]}
+        - {id: 2, action: run, path: [[7.0, -4.5], [2.0, 5.0]]}
   - id: trial-18
     scene: bases/uav-c4.yaml
     tags: {trial: 18, condition: C4, subjects: 1, distractors: '2(w)', altitude_m: 15, paper_tries: 4, paper_outcome: Failure}
@@ -195,8 +198,8 @@ clips:
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [0.0, 0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
-        - {id: 3, action: walk, path: [[-6.0, 5.0], [6.0, 5.0]]}
+        - {id: 2, action: walk, path: [[-7.0, -4.5], [-3.0, 4.5]]}
+        - {id: 3, action: walk, path: [[6.5, 4.5], [6.5, -4.5]]}
   - id: trial-19
     scene: bases/uav-c4.yaml
     tags: {trial: 19, condition: C4, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 1, paper_outcome: Success}
@@ -206,7 +209,7 @@ clips:
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [1.8, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: run, path: [[-7.0, -4.5], [7.0, -4.5]]}
+        - {id: 2, action: run, path: [[-7.0, -4.5], [-2.0, 5.0]]}
   - id: trial-20
     scene: bases/uav-c4.yaml
     tags: {trial: 20, condition: C4, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 2, paper_outcome: Success}
@@ -216,7 +219,7 @@ clips:
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [-1.0, -0.3], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: run, path: [[-7.0, -4.5], [7.0, -4.5]]}
+        - {id: 2, action: run, path: [[7.0, -4.5], [2.0, 5.0]]}
   - id: trial-21
     scene: bases/uav-c4.yaml
     tags: {trial: 21, condition: C4, subjects: 1, distractors: '1(r)', altitude_m: 15, paper_tries: 1, paper_outcome: Success}
@@ -226,7 +229,7 @@ clips:
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [2.5, 0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: run, path: [[-7.0, -4.5], [7.0, -4.5]]}
+        - {id: 2, action: run, path: [[-7.0, -4.5], [-2.0, 5.0]]}
   - id: trial-22
     scene: bases/uav-c4.yaml
     tags: {trial: 22, condition: C4, subjects: 1, distractors: '1(w)', altitude_m: 15, paper_tries: 2, paper_outcome: Success}
@@ -236,4 +239,4 @@ clips:
       flight: {altitude_m: 15.0}
       actors:
         - {id: 1, position: [-2.8, -0.5], heading_deg: -90, timeline: [{action: stand, end_s: 12.0}, {action: wave_both, start_s: 12.0}]}
-        - {id: 2, action: walk, path: [[-6.0, -4.5], [6.0, -4.5]]}
+        - {id: 2, action: walk, path: [[7.0, -4.5], [3.0, 4.5]]}
