@@ -38,6 +38,16 @@ bool moves_corners_within(const cv::Matx33d& t, cv::Size frame, double max_shift
 
 }  // namespace
 
+EgoMotionEstimator::EgoMotionEstimator(const Params& params)
+    : params_(params), method_(cv::LMEDS), ransac_px_(3.0) {
+    if (params.homography_method == "ransac") {
+        method_ = cv::RANSAC;
+        ransac_px_ = params.homography_ransac_px;
+    } else if (params.homography_method != "lmeds") {
+        throw unknown_choice("homography_method", params.homography_method);
+    }
+}
+
 std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matches, cv::Size frame,
                                                       std::string& failure) const {
     const int n = static_cast<int>(matches.cur.size());
@@ -52,7 +62,7 @@ std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matc
         return out;
     }
     cv::Mat mask;
-    const cv::Mat h = cv::findHomography(matches.cur, matches.prev, cv::LMEDS, 3.0, mask,
+    const cv::Mat h = cv::findHomography(matches.cur, matches.prev, method_, ransac_px_, mask,
                                          params_.homography_max_iters, params_.homography_confidence);
     if (h.empty()) {
         failure = "motion estimation failed: no homography from " + std::to_string(n) + " matches";

@@ -2,6 +2,8 @@
 // as a full homography: least median of squares over the LK matches, outliers pruned,
 // Levenberg-Marquardt refinement on the inliers (cv::findHomography with cv::LMEDS does
 // all three: LMedS sampling, inlier mask from the median residual, LM refinement).
+// homography_method = ransac samples with RANSAC instead (ours, for speed); OpenCV seeds its
+// sampler with a fixed state on every call, so both methods are deterministic.
 #pragma once
 #include <optional>
 #include <string>
@@ -20,7 +22,7 @@ struct EgoMotion {
 
 class EgoMotionEstimator {
 public:
-    explicit EgoMotionEstimator(const Params& params) : params_(params) {}
+    explicit EgoMotionEstimator(const Params& params);
     // Empty with `failure` set when the matches do not exceed min_matches, when there is no
     // homography or a degenerate one (not invertible), and, when those tests are on, when
     // fewer than homography_min_inliers survive the pruning or a corner of the `frame`
@@ -29,6 +31,8 @@ public:
 
 private:
     const Params& params_;
+    int method_;              // cv::LMEDS or cv::RANSAC, from homography_method
+    double ransac_px_;        // inlier threshold; LMedS takes its own from the median
 };
 
 }  // namespace refdet

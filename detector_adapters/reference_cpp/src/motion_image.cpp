@@ -28,6 +28,21 @@ public:
     }
 };
 
+// The reduction for a frame `width` pixels wide: the smallest power of two s with
+// width / s <= max_width (1 when max_width is 0: full resolution).
+int reduction_for(int width, int max_width) {
+    int s = 1;
+    while (max_width > 0 && width / s > max_width) s *= 2;
+    return s;
+}
+
+// T in reduced pixels: A T A^-1, with A mapping frame pixel centres to reduced ones
+// (u = (x + 0.5) / s - 0.5 per axis, s = frame size / reduced size).
+cv::Matx33d reduced_homography(const cv::Matx33d& t, cv::Point2d s) {
+    const cv::Matx33d a(1 / s.x, 0, 0.5 / s.x - 0.5, 0, 1 / s.y, 0.5 / s.y - 0.5, 0, 0, 1);
+    return a * t * a.inv();
+}
+
 }  // namespace
 
 std::unique_ptr<const MotionAccumulation> make_motion_accumulation(const Params& params) {
@@ -39,7 +54,18 @@ std::unique_ptr<const MotionAccumulation> make_motion_accumulation(const Params&
 MotionImage::MotionImage(const Params& params, bool use_integral)
     : params_(params), use_integral_(use_integral), accumulation_(make_motion_accumulation(params)) {}
 
-void MotionImage::update(const cv::Mat& grey_t, const cv::Mat& grey_prev, const cv::Matx33d& t_to_prev) {
+void MotionImage::update(const cv::Mat& full_t, const cv::Mat& full_prev, const cv::Matx33d& full_t_to_prev) {
+    cv::Mat grey_t = full_t, grey_prev = full_prev;
+    cv::Matx33d t_to_prev = full_t_to_prev;
+    frame_size_ = full_t.size();
+    const int s = reduction_for(full_t.cols, params_.motion_max_width);
+    if (s > 1) {
+        const cv::Size reduced(full_t.cols / s, full_t.rows / s);
+        cv::resize(full_t, grey_t, reduced, 0, 0, cv::INTER_AREA);
+        cv::resize(full_prev, grey_prev, reduced, 0, 0, cv::INTER_AREA);
+        scale_ = {static_cast<double>(full_t.cols) / reduced.width, static_cast<double>(full_t.rows) / reduced.height};
+        t_to_prev = reduced_homography(full_t_to_prev, scale_);
+    }
     cv::Mat diff;
     if (params_.ego_motion) {
         // Start from I^{t-1} and leave it where frame t has no data (BORDER_TRANSPARENT),
@@ -76,13 +102,15 @@ void MotionImage::update(const cv::Mat& grey_t, const cv::Mat& grey_prev, const 
 }
 
 double MotionImage::at(const cv::Point2d& p) const {
-    const int x = static_cast<int>(std::floor(p.x)), y = static_cast<int>(std::floor(p.y));
+    const int x = static_cast<int>(std::floor(p.x / scale_.x)), y = static_cast<int>(std::floor(p.y / scale_.y));
     if (x < 0 || y < 0 || x >= motion_.cols || y >= motion_.rows) return 0.0;
     return motion_.at<unsigned char>(y, x);
 }
 
-double MotionImage::mean_in(const Box& b) const {
-    // Pixel (x, y) is inside when x0 <= x < x1 after rounding the edges to whole pixels.
+double MotionImage::mean_in(const Box& frame_box) const {
+    // Pixel (x, y) of D is inside when x0 <= x < x1 after rounding the box's edges, in D's
+    // pixels, to whole pixels.
+    const Box b{frame_box.x0 / scale_.x, frame_box.y0 / scale_.y, frame_box.x1 / scale_.x, frame_box.y1 / scale_.y};
     const int x0 = std::clamp(static_cast<int>(std::lround(b.x0)), 0, motion_.cols);
     const int x1 = std::clamp(static_cast<int>(std::lround(b.x1)), 0, motion_.cols);
     const int y0 = std::clamp(static_cast<int>(std::lround(b.y0)), 0, motion_.rows);

@@ -2,6 +2,9 @@
 // t-1 by T_t^{t-1}, so D^t is indexed by frame t-1 pixels: D^t = lowpass(threshold(
 // |I*^t - I^{t-1}|)), zero where the warped frame has no data. The low-pass is the mean of
 // the last K thresholded diffs (not re-registered), then an optional box blur; D is CV_8U.
+// motion_max_width > 0 (ours, for speed): D is computed on both frames reduced by s (a
+// power of two, INTER_AREA), with T conjugated to the reduced pixels; at() and mean_in()
+// still take frame t-1 pixels and read D at p / s.
 #pragma once
 #include <deque>
 #include <memory>
@@ -29,11 +32,13 @@ public:
     // use_integral = false: the reference path, box sums by visiting every pixel and the
     // temporal mean re-summed from the history each frame (not kept as a running sum).
     MotionImage(const Params& params, bool use_integral);
-    // grey_t: frame t; grey_prev: frame t-1; t_to_prev: T_t^{t-1}.
-    void update(const cv::Mat& grey_t, const cv::Mat& grey_prev, const cv::Matx33d& t_to_prev);
+    // full_t: frame t; full_prev: frame t-1; full_t_to_prev: T_t^{t-1} in frame pixels.
+    void update(const cv::Mat& full_t, const cv::Mat& full_prev, const cv::Matx33d& full_t_to_prev);
     void reset() { history_.clear(); sum_.release(); }
 
-    const cv::Mat& image() const { return motion_; }  // CV_8U, frame t-1 pixels
+    const cv::Mat& image() const { return motion_; }  // CV_8U, frame t-1 pixels reduced by scale()
+    cv::Point2d scale() const { return scale_; }        // frame pixels per D pixel, x and y
+    cv::Size frame_size() const { return frame_size_; } // of the frames D was made from
     // D at a frame t-1 pixel (0 outside the image).
     double at(const cv::Point2d& p_prev) const;
     // Eq. 1: sum of D over the box (frame t-1 pixels, clipped to the image) / its area.
@@ -46,6 +51,8 @@ private:
     std::deque<cv::Mat> history_;  // thresholded diffs, newest last
     cv::Mat sum_;  // CV_16U sum of history_
     cv::Mat motion_, integral_;
+    cv::Point2d scale_{1.0, 1.0};
+    cv::Size frame_size_;
 };
 
 }  // namespace refdet

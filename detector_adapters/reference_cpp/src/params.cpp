@@ -122,6 +122,7 @@ ConfigError unknown_choice(const string& key, const string& value) {
 void Params::validate(const string& where) const {
     require_one_of(where, "corner_order", corner_order, {"strongest", "library"});
     require_one_of(where, "motion_accumulation", motion_accumulation, {"16bit", "8bit_signed"});
+    require_one_of(where, "homography_method", homography_method, {"lmeds", "ransac"});
     require_one_of(where, "dbscan_normalise", dbscan_normalise, {"minmax", "image"});
     require_one_of(where, "dbscan_metric", dbscan_metric, {"l1", "l2"});
     require_one_of(where, "box_size_test", box_size_test, {"area", "sides"});
@@ -143,6 +144,8 @@ void Params::validate(const string& where) const {
     require(homography_max_shift >= 0, where, "homography_max_shift", "must be >= 0 (0 = no test)");
     require(motion_lowpass_frames >= 1, where, "motion_lowpass_frames", "must be >= 1");
     require(motion_blur_ksize >= 0, where, "motion_blur_ksize", "must be >= 0");
+    require(motion_max_width >= 0, where, "motion_max_width", "must be >= 0 (0 = full resolution)");
+    require(homography_ransac_px > 0, where, "homography_ransac_px", "must be > 0");
     require(dbscan_eps > 0, where, "dbscan_eps", "must be > 0");
     require(dbscan_min_points >= 1, where, "dbscan_min_points", "must be >= 1");
     require(kalman_frame_seconds >= 0, where, "kalman_frame_seconds", "must be >= 0 (0 = 1/fps)");

@@ -281,7 +281,7 @@ void TrackBank::delete_stale() {
 
 void TrackBank::update(const std::vector<Observation>& observations, const cv::Matx33d& t_to_prev,
                        double dt, const MotionImage& d) {
-    frame_ = d.image().size();
+    frame_ = d.frame_size();
     const cv::Matx33d prev_to_t = t_to_prev.inv();
     for (auto& track : tracks_) warp_and_predict(track, prev_to_t, dt);
     const std::vector<Fate> fate = assign(observations);

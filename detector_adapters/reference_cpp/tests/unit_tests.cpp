@@ -1,7 +1,7 @@
 // Unit tests of the pipeline's building blocks against known answers: DBSCAN (a
 // hand-made layout, grid index == brute force, the library's per-frame eps), the
 // assignment (hand-made matrices, and == exhaustive search), the significance test
-// (closed forms), the homography chain (composition and LMedS estimation with outliers),
+// (closed forms), the homography chain (composition, LMedS and RANSAC estimation with outliers), the reduced motion image,
 // the box tests before inflation, the motion sum's saturation, the FAST threshold, the
 // window length, the Kalman step after skipped frames, the track timeout, the library's corner order, LK matches outside the
 // frame, integer boxes, which observations start tracks, the symmetry test on level views, the presets,
@@ -45,6 +45,17 @@ void check(bool ok, const std::string& what) {
         std::printf("FAIL: %s\n", what.c_str());
     }
 }
+
+// True when building (or validating) throws ConfigError.
+bool throws_config_error(const std::function<void()>& build) {
+    try {
+        build();
+    } catch (const ConfigError&) {
+        return true;
+    }
+    return false;
+}
+
 
 void test_dbscan_known_layout() {
     // Two tight groups of 5 and one far point; eps 1.5, minPts 4 (the point included).
@@ -701,25 +712,17 @@ void test_strategies_from_params() {
 
 // A stage built from an unknown value throws at construction, not on a frame.
 void test_stages_refuse_unknown_values() {
-    const auto throws = [](const std::function<void()>& build) {
-        try {
-            build();
-        } catch (const ConfigError&) {
-            return true;
-        }
-        return false;
-    };
     Params a, b, c, d;
     a.corner_order = "nope";
     b.motion_accumulation = "nope";
     c.box_size_test = "nope";
     d.new_tracks = "nope";
-    check(throws([&a] { FeatureTracker(a, true); }), "FeatureTracker refuses corner_order nope");
-    check(throws([&b] { MotionImage(b, true); }), "MotionImage refuses motion_accumulation nope");
-    check(throws([&c] { SalientDetector(c, false); }), "SalientDetector refuses box_size_test nope");
-    check(throws([&d] { TrackBank(d, 100); }), "TrackBank refuses new_tracks nope");
-    check(throws([&d] { Pipeline(d, 25.0, {}); }), "Pipeline refuses new_tracks nope");
-    check(!throws([] { Pipeline(Params(), 25.0, {}); }), "Pipeline builds from the defaults");
+    check(throws_config_error([&a] { FeatureTracker(a, true); }), "FeatureTracker refuses corner_order nope");
+    check(throws_config_error([&b] { MotionImage(b, true); }), "MotionImage refuses motion_accumulation nope");
+    check(throws_config_error([&c] { SalientDetector(c, false); }), "SalientDetector refuses box_size_test nope");
+    check(throws_config_error([&d] { TrackBank(d, 100); }), "TrackBank refuses new_tracks nope");
+    check(throws_config_error([&d] { Pipeline(d, 25.0, {}); }), "Pipeline refuses new_tracks nope");
+    check(!throws_config_error([] { Pipeline(Params(), 25.0, {}); }), "Pipeline builds from the defaults");
 }
 
 void test_kalman_strategies() {
@@ -791,12 +794,87 @@ void test_assignment_policies() {
 
 }  // namespace
 
+// homography_method = ransac (ours, for speed): the same known T as LMedS, from matches with
+// 30 % gross outliers, and the same answer on a second call (OpenCV seeds its sampler per call).
+void test_homography_ransac() {
+    const cv::Matx33d a(1.01, 0.02, 3, -0.01, 0.99, -2, 1e-5, 2e-5, 1);  // T_t^{t-1}
+    cv::RNG rng(7);
+    FeatureMatches m;
+    for (int i = 0; i < 150; ++i) {
+        const cv::Point2d cur(rng.uniform(0.0, 640.0), rng.uniform(0.0, 480.0));
+        cv::Point2d prev = apply_homography(a, cur) + cv::Point2d(rng.gaussian(0.2), rng.gaussian(0.2));
+        if (i % 10 < 3) prev += cv::Point2d(rng.uniform(20.0, 40.0), rng.uniform(-40.0, -20.0));
+        m.cur.emplace_back(cur);
+        m.prev.emplace_back(prev);
+    }
+    Params p;
+    p.homography_method = "ransac";
+    const EgoMotionEstimator ransac(p);
+    std::string failure;
+    const auto first = ransac.estimate(m, cv::Size(640, 480), failure);
+    const auto second = ransac.estimate(m, cv::Size(640, 480), failure);
+    check(first.has_value() && second.has_value(), "ransac: homography estimated");
+    double worst = 0;
+    for (double x = 0; x <= 640; x += 64)
+        for (double y = 0; y <= 480; y += 48)
+            worst = std::max(worst, cv::norm(apply_homography(first->t_to_prev, cv::Point2d(x, y)) -
+                                             apply_homography(a, cv::Point2d(x, y))));
+    check(worst < 0.5, "ransac: within 0.5 px over the frame (" + std::to_string(worst) + ")");
+    int inliers = 0;
+    for (auto v : first->inlier) inliers += v != 0;
+    check(inliers == 105, "ransac: the 105 true matches are the inliers (" + std::to_string(inliers) + ")");
+    check(cv::norm(cv::Mat(first->t_to_prev), cv::Mat(second->t_to_prev), cv::NORM_INF) == 0 &&
+              first->inlier == second->inlier, "ransac: the same matches give the same homography");
+    p.homography_method = "msac";
+    check(throws_config_error([&p] { EgoMotionEstimator{p}; }), "EgoMotionEstimator refuses homography_method msac");
+}
+
+// motion_max_width (ours, for speed): D from frames reduced by a power of two, read in frame
+// pixels. A bright block moving on a dark frame reads the same mean at 640 px through a
+// 320 px D as at full resolution; a frame no wider than the limit is left as it is.
+void test_motion_reduced() {
+    const auto block_frames = [](int w, int h, cv::Mat& prev, cv::Mat& cur) {
+        prev = cv::Mat::zeros(h, w, CV_8U);
+        cur = prev.clone();
+        cur(cv::Rect(w / 8, h / 8, w / 4, h / 2)).setTo(200);
+    };
+    cv::Mat prev, cur;
+    block_frames(640, 480, prev, cur);
+    Params full_p, reduced_p;
+    reduced_p.motion_max_width = 320;
+    MotionImage full(full_p, true), reduced(reduced_p, true);
+    full.update(cur, prev, cv::Matx33d::eye());
+    reduced.update(cur, prev, cv::Matx33d::eye());
+    check(reduced.image().cols == 320 && reduced.image().rows == 240 && reduced.scale() == cv::Point2d(2, 2) &&
+              reduced.frame_size() == cv::Size(640, 480), "640 px frames, limit 320: D is 320x240, read at p / 2");
+    const Box block{80, 60, 240, 300}, outside{400, 300, 600, 460};
+    check(full.mean_in(block) == 200.0 && reduced.mean_in(block) == 200.0, "block mean 200 at either resolution");
+    check(reduced.mean_in(outside) == 0.0 && reduced.at(cv::Point2d(150, 200)) == 200.0 &&
+              reduced.at(cv::Point2d(500, 400)) == 0.0, "reduced D read in frame pixels");
+    // A camera shift of 8 px (T maps frame t to t-1 pixels) moves the block in D by 4 reduced
+    // pixels: the warped frame t matches frame t-1 and nothing moves.
+    cv::Mat shifted = cv::Mat::zeros(480, 640, CV_8U);
+    cur(cv::Rect(0, 0, 632, 480)).copyTo(shifted(cv::Rect(8, 0, 632, 480)));
+    MotionImage still(reduced_p, true);
+    still.update(shifted, cur, cv::Matx33d(1, 0, -8, 0, 1, 0, 0, 0, 1));
+    check(still.mean_in(Box{16, 0, 624, 480}) < 1.0, "reduced D cancels the camera's motion through the conjugated T");
+    block_frames(320, 240, prev, cur);
+    MotionImage small(reduced_p, true);
+    small.update(cur, prev, cv::Matx33d::eye());
+    check(small.image().cols == 320 && small.scale() == cv::Point2d(1, 1), "a 320 px frame keeps its resolution");
+    Params bad;
+    bad.motion_max_width = -1;
+    check(throws_config_error([&bad] { bad.validate("test"); }), "motion_max_width must be >= 0");
+}
+
 int main() {
     test_dbscan_known_layout();
     test_dbscan_grid_equals_brute_force();
     test_hungarian();
     test_significance();
     test_homography_chain();
+    test_homography_ransac();
+    test_motion_reduced();
     test_config_errors();
     test_rescaled_eps();
     test_box_tests_before_inflation();
