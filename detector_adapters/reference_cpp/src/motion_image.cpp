@@ -36,6 +36,13 @@ int reduction_for(int width, int max_width) {
     return s;
 }
 
+// The blur's side in D's pixels for a side of `ksize` frame pixels: ksize / s rounded to
+// the nearest odd number (5 at s = 2: 3, about the same 5-6 frame pixels).
+int blur_side(int ksize, int s) {
+    if (s == 1 || ksize <= 1) return ksize;
+    return 2 * static_cast<int>(std::lround((static_cast<double>(ksize) / s - 1) / 2)) + 1;
+}
+
 // T in reduced pixels: A T A^-1, with A mapping frame pixel centres to reduced ones
 // (u = (x + 0.5) / s - 0.5 per axis, s = frame size / reduced size).
 cv::Matx33d reduced_homography(const cv::Matx33d& t, cv::Point2d s) {
@@ -96,8 +103,8 @@ void MotionImage::update(const cv::Mat& full_t, const cv::Mat& full_prev, const 
         for (const auto& d : history_) cv::add(sum_, d, sum_, cv::noArray(), CV_16U);
     }
     accumulation_->mean(sum_, static_cast<int>(history_.size()), motion_);
-    if (params_.motion_blur_ksize > 1)
-        cv::blur(motion_, motion_, cv::Size(params_.motion_blur_ksize, params_.motion_blur_ksize));
+    const int blur = blur_side(params_.motion_blur_ksize, s);
+    if (blur > 1) cv::blur(motion_, motion_, cv::Size(blur, blur));
     if (use_integral_) cv::integral(motion_, integral_, CV_32S);
 }
 

@@ -3,8 +3,8 @@
 // |I*^t - I^{t-1}|)), zero where the warped frame has no data. The low-pass is the mean of
 // the last K thresholded diffs (not re-registered), then an optional box blur; D is CV_8U.
 // motion_max_width > 0 (ours, for speed): D is computed on both frames reduced by s (a
-// power of two, INTER_AREA), with T conjugated to the reduced pixels; at() and mean_in()
-// still take frame t-1 pixels and read D at p / s.
+// power of two, INTER_AREA), with T conjugated to the reduced pixels and the blur's side
+// divided by s; at() and mean_in() still take frame t-1 pixels and read D at p / s.
 #pragma once
 #include <deque>
 #include <memory>

@@ -858,6 +858,16 @@ void test_motion_reduced() {
     MotionImage still(reduced_p, true);
     still.update(shifted, cur, cv::Matx33d(1, 0, -8, 0, 1, 0, 0, 0, 1));
     check(still.mean_in(Box{16, 0, 624, 480}) < 1.0, "reduced D cancels the camera's motion through the conjugated T");
+    // The 5 px blur becomes 3 reduced pixels (about 6 frame pixels): one bright reduced pixel
+    // spreads over 3x3 of them at 1/9 of its value, and no further.
+    Params blurred_p = reduced_p;
+    blurred_p.motion_blur_ksize = 5;
+    MotionImage blurred(blurred_p, true);
+    cv::Mat dot = cv::Mat::zeros(480, 640, CV_8U), dark = dot.clone();
+    dot(cv::Rect(200, 100, 2, 2)).setTo(180);
+    blurred.update(dot, dark, cv::Matx33d::eye());
+    check(blurred.at(cv::Point2d(200, 100)) == 20.0 && blurred.at(cv::Point2d(202, 102)) == 20.0 &&
+              blurred.at(cv::Point2d(204, 100)) == 0.0, "reduced D: the 5 px blur is 3 px at s = 2");
     block_frames(320, 240, prev, cur);
     MotionImage small(reduced_p, true);
     small.update(cur, prev, cv::Matx33d::eye());
