@@ -202,6 +202,21 @@ void test_significance() {
     check(s.k == r.k && s.g == r.g && s.p_value == r.p_value, "cached == uncached DFT");
 }
 
+// The largest distance, over a grid across a 640x480 frame, between where `estimated` and
+// `truth` (both frame t -> frame t-1) map a point.
+double worst_mapping_error(const cv::Matx33d& estimated, const cv::Matx33d& truth) {
+    double worst = 0;
+    for (double x = 0; x <= 640; x += 64)
+        for (double y = 0; y <= 480; y += 48)
+            worst = std::max(worst, cv::norm(apply_homography(estimated, cv::Point2d(x, y)) -
+                                             apply_homography(truth, cv::Point2d(x, y))));
+    return worst;
+}
+
+int count_inliers(const EgoMotion& motion) {
+    return static_cast<int>(std::count_if(motion.inlier.begin(), motion.inlier.end(), [](unsigned char v) { return v != 0; }));
+}
+
 void test_homography_chain() {
     const cv::Matx33d a(1.01, 0.02, 3, -0.01, 0.99, -2, 1e-5, 2e-5, 1);  // T_1^0
     const cv::Matx33d b(0.98, -0.03, -1, 0.02, 1.02, 4, -2e-5, 1e-5, 1);  // T_2^1
@@ -234,14 +249,9 @@ void test_homography_chain() {
     std::string failure;
     const auto est = estimator.estimate(m, cv::Size(640, 480), failure);
     check(est.has_value(), "homography estimated");
-    double worst = 0;
-    for (double x = 0; x <= 640; x += 64)
-        for (double y = 0; y <= 480; y += 48)
-            worst = std::max(worst, cv::norm(apply_homography(est->t_to_prev, cv::Point2d(x, y)) -
-                                             apply_homography(a, cv::Point2d(x, y))));
+    const double worst = worst_mapping_error(est->t_to_prev, a);
     check(worst < 0.5, "homography within 0.5 px over the frame (" + std::to_string(worst) + ")");
-    int inliers = 0;
-    for (auto v : est->inlier) inliers += v != 0;
+    const int inliers = count_inliers(*est);
     check(inliers >= 180 && inliers <= 215, "inlier count near 210 (" + std::to_string(inliers) + ")");
 
     // A consistent but implausible motion (the whole frame shifted by 300 px) is a failure.
@@ -814,14 +824,9 @@ void test_homography_ransac() {
     const auto first = ransac.estimate(m, cv::Size(640, 480), failure);
     const auto second = ransac.estimate(m, cv::Size(640, 480), failure);
     check(first.has_value() && second.has_value(), "ransac: homography estimated");
-    double worst = 0;
-    for (double x = 0; x <= 640; x += 64)
-        for (double y = 0; y <= 480; y += 48)
-            worst = std::max(worst, cv::norm(apply_homography(first->t_to_prev, cv::Point2d(x, y)) -
-                                             apply_homography(a, cv::Point2d(x, y))));
+    const double worst = worst_mapping_error(first->t_to_prev, a);
     check(worst < 0.5, "ransac: within 0.5 px over the frame (" + std::to_string(worst) + ")");
-    int inliers = 0;
-    for (auto v : first->inlier) inliers += v != 0;
+    const int inliers = count_inliers(*first);
     check(inliers == 105, "ransac: the 105 true matches are the inliers (" + std::to_string(inliers) + ")");
     check(cv::norm(cv::Mat(first->t_to_prev), cv::Mat(second->t_to_prev), cv::NORM_INF) == 0 &&
               first->inlier == second->inlier, "ransac: the same matches give the same homography");
