@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from clipformat.check import checked_sums, clip_problem, is_complete, sums_path
-from suites.executors import DEFAULT_RENDERER, RenderJob, RenderResult, key_lock, run_jobs
+from suites.executors import DEFAULT_RENDERER, RenderJob, RenderResult, key_lock, missing_prerequisites, run_jobs
 from suites.loader import Suite, SuiteClip
 from generator.api import RenderError
 
@@ -96,6 +96,9 @@ def render_suite(suite: Suite, executor: str = "local", workers: int = 1, preset
             jobs[key] = RenderJob(key=key, clip_id=clip.id, scene=str(clip.scene), overrides=clip.overrides,
                                   out_dir=str(folder), preset=effective_preset,
                                   expected_frames=expected_frames(clip), renderer=renderer)
+    if jobs and not (executor == "ray" and ray_address):  # a remote ray worker's cache is its own machine's
+        for problem in missing_prerequisites(renderer):
+            raise RenderError(f"cannot render {len(jobs)} clip(s) of suite {suite.name}: {problem}")
     results = run_jobs(list(jobs.values()), executor, workers, ray_address, progress)
     failures = [r for r in results if not r.ok]
     if failures:

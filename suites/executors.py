@@ -83,6 +83,14 @@ def load_renderer(spec: str) -> Callable:
     return getattr(importlib.import_module(module_name), attribute)
 
 
+def missing_prerequisites(spec: str) -> list[str]:
+    """What the renderer named by `spec` says it lacks before any clip starts; a renderer
+    module without `missing_prerequisites` has no such check."""
+    module_name, _, _ = spec.partition(":")
+    check = getattr(importlib.import_module(module_name), "missing_prerequisites", None)
+    return list(check()) if check is not None else []
+
+
 def render_job(job: RenderJob) -> RenderResult:
     """Render one clip into job.out_dir unless it is already complete. Runs in a worker process."""
     start = time.monotonic()

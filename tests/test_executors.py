@@ -210,3 +210,27 @@ def test_render_suite_prints_clips_per_hour_and_seconds_per_frame_of_what_it_ren
     done = [RenderResult(key=k, clip_id=k, ok=True, rendered=True, seconds=1.0, peak_rss_mb=1.0) for k in ("a", "b")]
     line = throughput(RenderReport(folders=[], rendered=done, seconds=1800.0), tmp_path, workers=2)
     assert "2 clips (400 frames) in 30.0 min with 2 worker(s): 4.0 clips/hour, 9.00 s per frame per worker" in line
+
+
+def test_a_missing_asset_stops_the_suite_once_before_any_clip_starts(tmp_path, monkeypatch, capfd):
+    monkeypatch.setenv("WAVEBENCH_CACHE", str(tmp_path / "empty-cache"))
+    suite = load_suite("ci-smoke")
+    with pytest.raises(RenderError) as info:
+        render_suite(suite, workers=2, cache_dir=tmp_path / "clips-cache", progress=False)
+    message = str(info.value)
+    assert message.count("\n") == 0 and message.count("MakeHuman") == 1
+    assert str(tmp_path / "empty-cache" / "mpfb2" / ".complete") in message
+    assert "python -m generator.assets fetch" in message and "ci-smoke" in message
+    assert not (tmp_path / "clips-cache" / "clips").exists() or not any((tmp_path / "clips-cache" / "clips").iterdir())
+    out, err = capfd.readouterr()
+    assert "MakeHuman" not in out + err  # raised once, for the command to print once
+
+
+def test_a_failed_worker_is_one_line_naming_the_exception_and_the_log():
+    from generator.api import worker_failure
+    tail = ["Traceback (most recent call last):", '  File "mesh.py", line 44, in load_base_mesh',
+            "    groups = json.loads(path.read_text())", "FileNotFoundError: [Errno 2] No such file: 'x.json'", ""]
+    line = worker_failure(1, Path("/c/k.partial/render.log"), tail)
+    assert line == ("the render worker failed (exit 1): FileNotFoundError: [Errno 2] No such file: 'x.json'; "
+                    "full log: /c/k.partial/render.log")
+    assert worker_failure(-9, Path("l"), []) == "the render worker failed (exit -9): no output; full log: l"
