@@ -25,7 +25,8 @@ REPO = Path(__file__).resolve().parent.parent
 
 
 class RenderError(RuntimeError):
-    """The render worker failed; the message carries the end of its log."""
+    """A clip cannot be rendered: a prerequisite is missing, or the worker failed (the
+    message names its last line and the log holding the rest)."""
 
 
 def resolve_scene(scene_path: str | Path, overrides: dict | None = None) -> dict:
