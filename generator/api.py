@@ -25,8 +25,7 @@ REPO = Path(__file__).resolve().parent.parent
 
 
 class RenderError(RuntimeError):
-    """A clip cannot be rendered: a prerequisite is missing, or the worker failed (the
-    message names its last line and the log holding the rest)."""
+    """The render worker failed; the message carries the end of its log."""
 
 
 def resolve_scene(scene_path: str | Path, overrides: dict | None = None) -> dict:
@@ -69,20 +68,7 @@ def run_worker(partial: Path, progress=None) -> None:
             proc.kill()
             raise
     if proc.returncode != 0:
-        raise RenderError(worker_failure(proc.returncode, log_path, list(tail)))
-
-
-def worker_failure(returncode: int, log_path: Path, tail: list[str]) -> str:
-    """One line for a failed worker: its exit code, the last line it printed (a traceback's
-    last line is the exception) and the log that holds the rest."""
-    last = next((line.strip() for line in reversed(tail) if line.strip()), "no output")
-    return f"the render worker failed (exit {returncode}): {last}; full log: {log_path}"
-
-
-def missing_prerequisites() -> list[str]:
-    """What this renderer lacks before any clip can start (the cache's assets)."""
-    from generator.assets import missing_assets
-    return missing_assets()
+        raise RenderError(f"the render worker failed (exit {proc.returncode}); log: {log_path}\n" + "\n".join(tail))
 
 
 def out_path(out_dir: str | Path) -> Path:
@@ -112,8 +98,6 @@ def _render_locked(spec: dict, out_dir: Path, progress) -> Path:
     if clip.same_clip(out_dir, spec):
         return out_dir
     _check_out_dir(out_dir)
-    for problem in missing_prerequisites():
-        raise RenderError(f"cannot render: {problem}")
     partial = clip.prepare_partial(out_dir, spec)
     run_worker(partial, progress)
     return clip.finish_clip(partial, out_dir, spec)

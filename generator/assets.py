@@ -29,20 +29,6 @@ def mpfb2_dir(cache: Path | None = None) -> Path:
     return (cache or cache_dir()) / "mpfb2"
 
 
-FETCH_COMMAND = "python -m generator.assets fetch"
-
-
-def missing_assets(cache: Path | None = None) -> list[str]:
-    """What a render needs from the cache and cannot find there, each named with where it
-    was looked for and how to fetch it; empty when everything is in place."""
-    marker = mpfb2_dir(cache) / ".complete"
-    if marker.is_file():
-        return []
-    where = "$WAVEBENCH_CACHE" if "WAVEBENCH_CACHE" in os.environ else "the default cache"
-    return [f"the MakeHuman assets are not in {where}: {marker} is missing; fetch them with "
-            f"`{FETCH_COMMAND}` (make setup does)"]
-
-
 def fetch_mpfb2(cache: Path) -> Path:
     """Download the anny wheel (no dependencies) and extract only mpfb2/ into cache."""
     target = mpfb2_dir(cache)

@@ -83,12 +83,26 @@ def load_renderer(spec: str) -> Callable:
     return getattr(importlib.import_module(module_name), attribute)
 
 
-def missing_prerequisites(spec: str) -> list[str]:
-    """What the renderer named by `spec` says it lacks before any clip starts; a renderer
-    module without `missing_prerequisites` has no such check."""
-    module_name, _, _ = spec.partition(":")
-    check = getattr(importlib.import_module(module_name), "missing_prerequisites", None)
-    return list(check()) if check is not None else []
+def missing_prerequisites(renderer: str) -> list[str]:
+    """What the renderer lacks before any clip can start, each problem in one line naming the
+    file and how to get it; the Blender renderer needs the MakeHuman assets in the cache."""
+    if renderer != DEFAULT_RENDERER:
+        return []
+    from generator.assets import cache_dir, mpfb2_dir
+    marker = mpfb2_dir() / ".complete"
+    if marker.is_file():
+        return []
+    return [f"the MakeHuman assets are not in the cache ({cache_dir()}): {marker} is missing; fetch them "
+            f"with `python -m generator.assets fetch` (make setup does)"]
+
+
+def one_line(detail: str) -> str:
+    """A failure's first line and, when it goes on (a worker's traceback), its last line: the
+    exception. The whole text stays in the clip's render.log."""
+    lines = [line.strip() for line in detail.splitlines() if line.strip()]
+    if len(lines) <= 1:
+        return detail.strip()
+    return f"{lines[0]}; last line: {lines[-1]}"
 
 
 def render_job(job: RenderJob) -> RenderResult:
@@ -105,7 +119,7 @@ def render_job(job: RenderJob) -> RenderResult:
             if written.resolve() != out_dir.resolve() or not is_complete(out_dir):
                 raise RuntimeError(f"the renderer returned {written} without a complete clip at {out_dir}")
     except Exception as exc:  # one clip's failure is reported, never the run's end
-        detail = "".join(traceback.format_exception_only(type(exc), exc)).strip()
+        detail = one_line("".join(traceback.format_exception_only(type(exc), exc)))
         return RenderResult(job.key, job.clip_id, False, True, time.monotonic() - start, peak_rss_mb(), detail)
     return RenderResult(job.key, job.clip_id, True, True, time.monotonic() - start, peak_rss_mb())
 

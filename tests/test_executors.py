@@ -226,11 +226,11 @@ def test_a_missing_asset_stops_the_suite_once_before_any_clip_starts(tmp_path, m
     assert "MakeHuman" not in out + err  # raised once, for the command to print once
 
 
-def test_a_failed_worker_is_one_line_naming_the_exception_and_the_log():
-    from generator.api import worker_failure
-    tail = ["Traceback (most recent call last):", '  File "mesh.py", line 44, in load_base_mesh',
-            "    groups = json.loads(path.read_text())", "FileNotFoundError: [Errno 2] No such file: 'x.json'", ""]
-    line = worker_failure(1, Path("/c/k.partial/render.log"), tail)
-    assert line == ("the render worker failed (exit 1): FileNotFoundError: [Errno 2] No such file: 'x.json'; "
-                    "full log: /c/k.partial/render.log")
-    assert worker_failure(-9, Path("l"), []) == "the render worker failed (exit -9): no output; full log: l"
+def test_a_failed_worker_is_one_line_naming_the_log_and_the_exception():
+    from suites.executors import one_line
+    detail = ("generator.api.RenderError: the render worker failed (exit 1); log: /c/k.partial/render.log\n"
+              "Traceback (most recent call last):\n  File \"mesh.py\", line 44, in load_base_mesh\n"
+              "    groups = json.loads(path.read_text())\nFileNotFoundError: [Errno 2] No such file: 'x.json'\n\n")
+    assert one_line(detail) == ("generator.api.RenderError: the render worker failed (exit 1); log: "
+                                "/c/k.partial/render.log; last line: FileNotFoundError: [Errno 2] No such file: 'x.json'")
+    assert one_line("ValueError: bad\n") == "ValueError: bad"
