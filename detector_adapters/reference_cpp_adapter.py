@@ -122,10 +122,10 @@ class ReferenceCppOriginal(_ReferenceCpp):
 class ReferenceCppWavebench(_ReferenceCpp):
     name = "reference_cpp_wavebench"
     preset = "wavebench"
-    version = "6"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only
+    version = "7"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 200x192 up unchanged)
     uses_platform = True
     description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
-                   "only moving features clustered, blurred motion image, failure checks; eps in metres "
+                   "a corner budget by frame size, only moving features clustered, blurred motion image, failure checks; eps in metres "
                    "and a parallax-tolerant stationarity test from the platform facts; each track's "
                    "rejection reason), tuned on the synthetic renders; "
                    "neither the paper nor the library")
@@ -135,8 +135,8 @@ class ReferenceCppWavebench(_ReferenceCpp):
 class ReferenceCppWavebenchBase(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_base"
     uses_platform = False
-    settings = ("dbscan_eps_metres=0", "parallax_height_m=0",
-                "fast_threshold=20", "upper_motion_test=false", "signal_min_frames=0", "symmetry_test=false")
+    settings = ("dbscan_eps_metres=0", "parallax_height_m=0", "fast_threshold=20", "upper_motion_test=false",
+                "signal_min_frames=0", "symmetry_test=false", "max_features_per_kpx=0")
     description = "wavebench as it was before issue 10: no platform facts, no symmetry test"
 
 
@@ -172,6 +172,13 @@ class ReferenceCppWavebenchNoSymmetry(ReferenceCppWavebench):
     settings = ("symmetry_test=false",)
     description = ("wavebench, ablation: no left/right symmetry test on level views (KTH boxing "
                    "reported as the signal)")
+
+
+class ReferenceCppWavebenchNoCornerBudget(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_no_corner_budget"
+    settings = ("max_features_per_kpx=0",)
+    description = ("wavebench, ablation: 500 corners on every frame, not at most 13 per 1000 px "
+                   "(differs on frames under 200x192, e.g. KTH's 160x120)")
 
 
 class ReferenceCppWavebenchNoMinFrames(ReferenceCppWavebench):

@@ -1,6 +1,7 @@
 #include "feature_tracker.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/features2d.hpp>
 #include <opencv2/video/tracking.hpp>
 
@@ -51,6 +52,12 @@ public:
 
 }  // namespace
 
+int corner_budget(const Params& params, cv::Size frame) {
+    if (params.max_features_per_kpx <= 0) return params.max_features;
+    const double by_area = params.max_features_per_kpx * frame.area() / 1000.0;
+    return std::max(4, std::min(params.max_features, static_cast<int>(std::lround(by_area))));
+}
+
 std::unique_ptr<const CornerOrder> make_corner_order(const Params& params) {
     if (params.corner_order == "strongest") return std::make_unique<StrongestFirst>();
     if (params.corner_order == "library") return std::make_unique<LibrarySort>();
@@ -68,18 +75,19 @@ void FeatureTracker::reset() {
 
 std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) const {
     // fast_min_threshold = 0: one pass at fast_threshold. Otherwise low-texture frames
-    // (grass, sky) get the threshold halved until there are max_features / 2 corners or
-    // the floor is reached.
+    // (grass, sky) get the threshold halved until there are budget / 2 corners or the
+    // floor is reached.
+    const int budget = corner_budget(params_, grey.size());
     std::vector<cv::KeyPoint> keypoints;
     int threshold = params_.fast_threshold;
     while (true) {
         keypoints.clear();
         cv::FAST(grey, keypoints, threshold, true);
-        const bool enough = 2 * static_cast<int>(keypoints.size()) >= params_.max_features;
+        const bool enough = 2 * static_cast<int>(keypoints.size()) >= budget;
         if (params_.fast_min_threshold == 0 || enough || threshold <= params_.fast_min_threshold) break;
         threshold = std::max(params_.fast_min_threshold, threshold / 2);
     }
-    return corner_order_->select(std::move(keypoints), params_.max_features);
+    return corner_order_->select(std::move(keypoints), budget);
 }
 
 FeatureMatches FeatureTracker::track(const cv::Mat& grey) {

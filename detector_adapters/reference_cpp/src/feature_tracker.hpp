@@ -23,6 +23,9 @@ public:
     // At most max_features of `keypoints` (FAST's output, in its order), as points.
     virtual std::vector<cv::Point2f> select(std::vector<cv::KeyPoint> keypoints, int max_features) const = 0;
 };
+// Corners kept per frame of this size: max_features, or fewer on small frames when
+// max_features_per_kpx is set.
+int corner_budget(const Params& params, cv::Size frame);
 // The strategy for params.corner_order; throws ConfigError for an unknown value.
 std::unique_ptr<const CornerOrder> make_corner_order(const Params& params);
 

@@ -134,6 +134,7 @@ void Params::validate(const string& where) const {
     require_one_of(where, "spectrum", spectrum, {"power", "magnitude"});
     require_one_of(where, "significance_test", significance_test, {"fisher", "exp_approx"});
     require(max_features >= 4, where, "max_features", "must be >= 4");
+    require(max_features_per_kpx >= 0, where, "max_features_per_kpx", "must be >= 0");
     require(fast_threshold >= 1, where, "fast_threshold", "must be >= 1");
     require(fast_min_threshold >= 0 && fast_min_threshold <= fast_threshold, where, "fast_min_threshold",
             "must be 0 (fixed threshold) or in [1, fast_threshold]");

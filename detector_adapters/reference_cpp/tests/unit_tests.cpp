@@ -408,6 +408,24 @@ void test_fast_threshold() {
           std::to_string(more) + ")");
 }
 
+void test_corner_budget_by_frame_size() {
+    Params p;
+    check(corner_budget(p, cv::Size(160, 120)) == 500 && corner_budget(p, cv::Size(640, 480)) == 500,
+          "corner budget: max_features at any size by default (paper)");
+    p.max_features_per_kpx = 13;
+    check(corner_budget(p, cv::Size(160, 120)) == 250 && corner_budget(p, cv::Size(640, 480)) == 500 &&
+              corner_budget(p, cv::Size(16, 12)) == 4,
+          "corner budget: 13 per 1000 px rounded, at most max_features, at least 4");
+    cv::Mat img(120, 160, CV_8U);
+    cv::RNG rng(3);
+    rng.fill(img, cv::RNG::UNIFORM, 0, 256);
+    p.fast_min_threshold = 5;
+    FeatureTracker tracker(p, true);
+    tracker.track(img);
+    const int tracked = static_cast<int>(tracker.track(img).cur.size());
+    check(tracked == 250, "corner budget: a noisy 160x120 frame keeps 250 corners (" + std::to_string(tracked) + ")");
+}
+
 void test_window_length() {
     Params p;
     check(Pipeline(p, 30.0, {}).window() == 120 && Pipeline(p, 25.0, {}).window() == 100,
@@ -895,6 +913,7 @@ int main() {
     test_box_tests_before_inflation();
     test_motion_sum_saturation();
     test_fast_threshold();
+    test_corner_budget_by_frame_size();
     test_window_length();
     test_timeout_on_frames_without_observations();
     test_kalman_step_after_skipped_frames();
