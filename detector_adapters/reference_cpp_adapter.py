@@ -122,7 +122,7 @@ class ReferenceCppOriginal(_ReferenceCpp):
 class ReferenceCppWavebench(_ReferenceCpp):
     name = "reference_cpp_wavebench"
     preset = "wavebench"
-    version = "7"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 200x192 up unchanged)
+    version = "7"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 38,500 px of frame up unchanged)
     uses_platform = True
     description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
                    "a corner budget by frame size, only moving features clustered, blurred motion image, failure checks; eps in metres "
@@ -178,7 +178,7 @@ class ReferenceCppWavebenchNoCornerBudget(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_no_corner_budget"
     settings = ("max_features_per_kpx=0",)
     description = ("wavebench, ablation: 500 corners on every frame, not at most 13 per 1000 px "
-                   "(differs on frames under 200x192, e.g. KTH's 160x120)")
+                   "(differs on frames under 38,500 px, e.g. KTH's 160x120)")
 
 
 class ReferenceCppWavebenchNoMinFrames(ReferenceCppWavebench):
