@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import statistics
 import subprocess
@@ -79,10 +80,15 @@ def print_stage_table(binary: Path, frames: Path, fps: float, preset: str, refer
         print(f"  {stage:<14}{w.mean():>10.3f}{np.percentile(w, 95):>10.3f}{c.mean():>10.3f}{np.percentile(c, 95):>10.3f}")
 
 
-def max_features(binary: Path, preset: str, extra) -> int:
+def corner_budget(binary: Path, preset: str, extra, size: tuple[int, int]) -> int:
+    """Corners the preset keeps per frame of this size (feature_tracker.cpp: corner_budget)."""
     dump = subprocess.run([str(binary), "--dump-config", "--preset", preset, *extra],
                           capture_output=True, text=True, check=True).stdout
-    return int(next(line.split("=")[1] for line in dump.splitlines() if line.startswith("max_features")))
+    config = dict(line.split(" = ", 1) for line in dump.splitlines() if " = " in line)
+    most, per_kpx = int(config["max_features"]), float(config["max_features_per_kpx"])
+    if per_kpx <= 0:
+        return most
+    return max(4, min(most, math.floor(per_kpx * size[0] * size[1] / 1000.0 + 0.5)))  # std::lround
 
 
 def interleaved_medians(binary: Path, source: list[str], presets, repeats: int, reference: bool) -> dict[str, float]:
@@ -104,7 +110,7 @@ def print_comparison(binary: Path, label: str, source: list[str], size: tuple[in
     print(f"  {'preset':<12}{'features':>9}{'ms/frame':>10}{'library/ours':>14}{'ours/paper':>12}")
     for name, extra in presets:
         speedup = f"{library[0] / medians[name]:.2f}x" if library else "-"
-        print(f"  {name:<12}{max_features(binary, name, extra):>9}{medians[name]:>10.3f}{speedup:>14}"
+        print(f"  {name:<12}{corner_budget(binary, name, extra, size):>9}{medians[name]:>10.3f}{speedup:>14}"
               f"{medians[name] / medians['paper']:>12.2f}")
     if library:
         print(f"  target: <= {library[0] / TARGET_SPEEDUP:.2f} ms/frame ({TARGET_SPEEDUP:g}x faster than the library)")
