@@ -50,6 +50,34 @@ public:
     }
 };
 
+bool enough_corners(size_t found, int budget) { return 2 * static_cast<long long>(found) >= budget; }
+
+int next_halving(int threshold, int floor) { return std::max(floor, threshold / 2); }
+
+std::vector<cv::KeyPoint> corners_at_least(const std::vector<cv::KeyPoint>& keypoints, int threshold) {
+    std::vector<cv::KeyPoint> kept;
+    std::copy_if(keypoints.begin(), keypoints.end(), std::back_inserter(kept),
+                 [threshold](const cv::KeyPoint& k) { return k.response >= threshold; });
+    return kept;
+}
+
+// One FAST pass at the floor gives every pass's corners: OpenCV's FAST response is the
+// largest threshold at which the point is still a corner, so the corners at threshold t are
+// the floor's corners with response >= t (non-maximum suppression among them keeps the same
+// points: a neighbour that is a corner only below t has a lower response), in the same order.
+std::vector<cv::KeyPoint> halving_in_one_pass(const cv::Mat& grey, const Params& params, int budget) {
+    std::vector<cv::KeyPoint> floor;
+    cv::FAST(grey, floor, std::min(params.fast_threshold, params.fast_min_threshold), true);
+    int threshold = params.fast_threshold;
+    while (threshold > params.fast_min_threshold) {
+        const auto at = static_cast<size_t>(std::count_if(floor.begin(), floor.end(),
+            [threshold](const cv::KeyPoint& k) { return k.response >= threshold; }));
+        if (enough_corners(at, budget)) break;
+        threshold = next_halving(threshold, params.fast_min_threshold);
+    }
+    return threshold > params.fast_min_threshold ? corners_at_least(floor, threshold) : floor;
+}
+
 }  // namespace
 
 int corner_budget(const Params& params, cv::Size frame) {
@@ -64,8 +92,8 @@ std::unique_ptr<const CornerOrder> make_corner_order(const Params& params) {
     throw unknown_choice("corner_order", params.corner_order);
 }
 
-FeatureTracker::FeatureTracker(const Params& params, bool reuse_pyramid)
-    : params_(params), reuse_pyramid_(reuse_pyramid), corner_order_(make_corner_order(params)) {}
+FeatureTracker::FeatureTracker(const Params& params, bool fast_path)
+    : params_(params), fast_path_(fast_path), corner_order_(make_corner_order(params)) {}
 
 void FeatureTracker::reset() {
     prev_grey_.release();
@@ -73,27 +101,34 @@ void FeatureTracker::reset() {
     prev_corners_.clear();
 }
 
-std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) const {
-    // fast_min_threshold = 0: one pass at fast_threshold. Otherwise low-texture frames
-    // (grass, sky) get the threshold halved until there are budget / 2 corners or the
-    // floor is reached.
-    const int budget = corner_budget(params_, grey.size());
+std::vector<cv::KeyPoint> FeatureTracker::halving_by_passes(const cv::Mat& grey, int budget) const {
     std::vector<cv::KeyPoint> keypoints;
     int threshold = params_.fast_threshold;
     while (true) {
         keypoints.clear();
         cv::FAST(grey, keypoints, threshold, true);
-        const bool enough = 2 * static_cast<int>(keypoints.size()) >= budget;
-        if (params_.fast_min_threshold == 0 || enough || threshold <= params_.fast_min_threshold) break;
-        threshold = std::max(params_.fast_min_threshold, threshold / 2);
+        if (params_.fast_min_threshold == 0 || enough_corners(keypoints.size(), budget) ||
+            threshold <= params_.fast_min_threshold)
+            return keypoints;
+        threshold = next_halving(threshold, params_.fast_min_threshold);
     }
+}
+
+std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) const {
+    // fast_min_threshold = 0: one pass at fast_threshold. Otherwise low-texture frames
+    // (grass, sky) get the threshold halved until there are budget / 2 corners or the
+    // floor is reached.
+    const int budget = corner_budget(params_, grey.size());
+    const bool halving = params_.fast_min_threshold > 0 && params_.fast_min_threshold < params_.fast_threshold;
+    std::vector<cv::KeyPoint> keypoints = fast_path_ && halving ? halving_in_one_pass(grey, params_, budget)
+                                                                : halving_by_passes(grey, budget);
     return corner_order_->select(std::move(keypoints), budget);
 }
 
 FeatureMatches FeatureTracker::track(const cv::Mat& grey) {
     const cv::Size window(params_.lk_window, params_.lk_window);
     std::vector<cv::Mat> pyramid;
-    if (reuse_pyramid_) cv::buildOpticalFlowPyramid(grey, pyramid, window, params_.lk_levels);
+    if (fast_path_) cv::buildOpticalFlowPyramid(grey, pyramid, window, params_.lk_levels);
 
     FeatureMatches matches;
     if (!prev_corners_.empty()) {
@@ -102,7 +137,7 @@ FeatureMatches FeatureTracker::track(const cv::Mat& grey) {
         std::vector<float> error;
         const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
                                         params_.lk_iterations, params_.lk_epsilon);
-        if (reuse_pyramid_)
+        if (fast_path_)
             cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid, prev_corners_, next, status, error,
                                      window, params_.lk_levels, criteria);
         else

@@ -31,8 +31,10 @@ std::unique_ptr<const CornerOrder> make_corner_order(const Params& params);
 
 class FeatureTracker {
 public:
-    // reuse_pyramid = false: the reference path, LK builds both pyramids itself each frame.
-    FeatureTracker(const Params& params, bool reuse_pyramid);
+    // fast_path = false: the reference path. LK builds both pyramids itself each frame, and
+    // the FAST threshold halving runs FAST once per threshold. The fast path keeps each
+    // frame's pyramid for the next and runs FAST once, at the floor (same corners).
+    FeatureTracker(const Params& params, bool fast_path);
     // Tracks the previous frame's corners into `grey` (none on the first frame), then
     // detects this frame's corners for the next call.
     FeatureMatches track(const cv::Mat& grey);
@@ -40,9 +42,10 @@ public:
 
 private:
     std::vector<cv::Point2f> detect(const cv::Mat& grey) const;
+    std::vector<cv::KeyPoint> halving_by_passes(const cv::Mat& grey, int budget) const;
 
     const Params& params_;
-    bool reuse_pyramid_;
+    bool fast_path_;
     std::unique_ptr<const CornerOrder> corner_order_;
     cv::Mat prev_grey_;
     std::vector<cv::Mat> prev_pyramid_;

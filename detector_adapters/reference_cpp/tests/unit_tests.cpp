@@ -426,6 +426,32 @@ void test_corner_budget_by_frame_size() {
     check(tracked == 250, "corner budget: a noisy 160x120 frame keeps 250 corners (" + std::to_string(tracked) + ")");
 }
 
+void test_one_fast_pass_gives_the_halving_corners() {
+    // Textures of falling contrast, so the halving stops at 30, 15, 7 and the floor 5 in turn
+    // (250 corners wanted; FAST finds 525 at 30, 268 at 15, 327 at 7, 53 at 5);
+    // the fast path (one FAST pass at the floor) must keep the same corners in the same order.
+    Params p;
+    p.fast_min_threshold = 5;
+    int stops = 0;
+    for (int contrast : {200, 80, 40, 20}) {
+        cv::Mat img(120, 160, CV_8U);
+        cv::RNG rng(11 + contrast);
+        rng.fill(img, cv::RNG::UNIFORM, 128 - contrast / 2, 128 + contrast / 2 + 1);
+        cv::GaussianBlur(img, img, cv::Size(3, 3), 0);
+        cv::Mat shifted;
+        cv::warpAffine(img, shifted, cv::Matx23d(1, 0, 0.7, 0, 1, -0.4), img.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+        FeatureTracker fast(p, true), reference(p, false);
+        fast.track(img);
+        reference.track(img);
+        const FeatureMatches a = fast.track(shifted), b = reference.track(shifted);
+        const bool same = a.prev == b.prev && a.cur == b.cur;
+        check(same && !a.prev.empty(), "one FAST pass = the halving's passes, contrast " + std::to_string(contrast) +
+              " (" + std::to_string(a.prev.size()) + " vs " + std::to_string(b.prev.size()) + " corners)");
+        stops += same;
+    }
+    check(stops == 4, "one FAST pass: all four textures agree");
+}
+
 void test_window_length() {
     Params p;
     check(Pipeline(p, 30.0, {}).window() == 120 && Pipeline(p, 25.0, {}).window() == 100,
@@ -914,6 +940,7 @@ int main() {
     test_motion_sum_saturation();
     test_fast_threshold();
     test_corner_budget_by_frame_size();
+    test_one_fast_pass_gives_the_halving_corners();
     test_window_length();
     test_timeout_on_frames_without_observations();
     test_kalman_step_after_skipped_frames();
