@@ -122,7 +122,7 @@ class ReferenceCppOriginal(_ReferenceCpp):
 class ReferenceCppWavebench(_ReferenceCpp):
     name = "reference_cpp_wavebench"
     preset = "wavebench"
-    version = "8"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 38,500 px of frame up unchanged); 8: LK window 9 on 2 levels, RANSAC homography (speed)
+    version = "8"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 38,500 px of frame up unchanged); 8: LK window 9 on 2 levels, RANSAC homography at 2 px (speed)
     uses_platform = True
     description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
                    "a corner budget by frame size, only moving features clustered, blurred motion image, failure checks; eps in metres "
