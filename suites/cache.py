@@ -11,7 +11,8 @@ their folders and keys.
 A folder with ``COMPLETE`` is reused only after benchmark/clipcheck.py finds it whole: every
 frame annotations.json counts, annotations.json matching COMPLETE, and every file matching
 the checksums in ``<key>.sums.json`` (written when the clip is rendered, or when an older
-clip is first checked). A damaged clip is named on stderr and rendered again.
+clip is first checked), and its annotations naming the generator version the key was made
+for (when they name one). A damaged or foreign clip is named on stderr and rendered again.
 """
 from __future__ import annotations
 
@@ -92,7 +93,7 @@ def render_suite(suite: Suite, executor: str = "local", workers: int = 1, preset
     folders = [root / key for key in keys]
     jobs: dict[str, RenderJob] = {}
     for clip, key, folder in zip(suite.clips, keys, folders):
-        if key not in jobs and not _reusable(clip, folder):
+        if key not in jobs and not _reusable(clip, folder, suite.versions.generator):
             jobs[key] = RenderJob(key=key, clip_id=clip.id, scene=str(clip.scene), overrides=clip.overrides,
                                   out_dir=str(folder), preset=effective_preset,
                                   expected_frames=expected_frames(clip), renderer=renderer)
@@ -104,7 +105,7 @@ def render_suite(suite: Suite, executor: str = "local", workers: int = 1, preset
     if failures:
         raise SuiteRenderError(sorted(failures, key=lambda r: keys.index(r.key)))
     rendered_keys = {r.key for r in results if r.rendered}
-    broken = [(clip.id, _problem_after_render(folder, key in rendered_keys))
+    broken = [(clip.id, _problem_after_render(folder, key in rendered_keys, suite.versions.generator))
               for clip, key, folder in zip(suite.clips, keys, folders)]
     broken = [(cid, why) for cid, why in broken if why]
     if broken:
@@ -115,12 +116,25 @@ def render_suite(suite: Suite, executor: str = "local", workers: int = 1, preset
                         seconds=time.monotonic() - start)
 
 
-def _reusable(clip: SuiteClip, folder: Path) -> bool:
-    """Whether a cached clip can be used as it is (benchmark/clipcheck.py); a damaged one is
-    named, removed and so rendered again."""
+def _other_generator(folder: Path, generator: str) -> str | None:
+    """Why a complete clip was not made by the generator its cache key names, or None. A
+    worker reads the generator's source when it starts, so an edit while a suite renders
+    could otherwise leave a clip made by other code under the key. Renderers that write no
+    generator_version are not checked."""
+    with open(folder / "annotations.json", encoding="utf-8") as handle:
+        found = json.load(handle).get("generator_version")
+    if found is None or found == generator:
+        return None
+    return (f"its annotations name generator {found}, not {generator} (the generator's source "
+            "changed while it rendered)")
+
+
+def _reusable(clip: SuiteClip, folder: Path, generator: str) -> bool:
+    """Whether a cached clip can be used as it is (benchmark/clipcheck.py, and made by this
+    generator); a damaged or foreign one is named, removed and so rendered again."""
     if not is_complete(folder):
         return False
-    problem = clip_problem(folder)
+    problem = clip_problem(folder) or _other_generator(folder, generator)
     if problem is None:
         return True
     print(f"wavebench: cached clip {clip.id} ({folder}): {problem}; rendering it again", file=sys.stderr, flush=True)
@@ -133,7 +147,7 @@ def _reusable(clip: SuiteClip, folder: Path) -> bool:
     return False
 
 
-def _problem_after_render(folder: Path, rendered_now: bool) -> str | None:
+def _problem_after_render(folder: Path, rendered_now: bool, generator: str) -> str | None:
     """Why a clip is unusable after rendering, or None; its checksums are recorded (anew
     when it was just rendered, on first check for an older clip)."""
     if not is_complete(folder):
@@ -143,6 +157,9 @@ def _problem_after_render(folder: Path, rendered_now: bool) -> str | None:
     problem = clip_problem(folder)
     if problem:
         return f"the clip is not whole after rendering: {problem}"
+    problem = _other_generator(folder, generator)
+    if problem:
+        return f"the clip was rendered by other code: {problem}"
     checked_sums(folder, record=True)
     return None
 

@@ -59,9 +59,12 @@ def clip_annotations(spec: dict, count: int, preset) -> dict:
                 "gesture_active": True, "gesture_rate_hz": 1.2}]
     frames = [{"index": i, "time_s": i / 10.0, "camera": {}, "H_to_prev": None, "persons": persons}
               for i in range(count)]
-    return {"format": FORMAT, "clip_id": spec.get("name"), "seed": 1, "fps": 10.0,
+    annotations = {"format": FORMAT, "clip_id": spec.get("name"), "seed": 1, "fps": 10.0,
             "width": 16, "height": 12, "num_frames": count, "preset": preset,
             "conditions": {"altitude_m": spec.get("altitude_m")}, "frames": frames}
+    if "generator_version" in spec:  # tests make a clip look made by other generator code
+        annotations["generator_version"] = spec["generator_version"]
+    return annotations
 
 
 def rendered_names(log: Path) -> list[str]:

@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 import suites_standin as standin
 
-from suites.cache import render_suite
+from suites.cache import SuiteRenderError, render_suite
 from benchmark.cli import main as wavebench
 from benchmark.results import load_clip_results
 from suites.loader import Versions, load_suite
