@@ -345,3 +345,22 @@ def test_a_huge_box_is_drawn_and_the_earlier_leaderboard_stays_until_replaced(tm
     assert [n["board"] for n in notes(tmp_path, "huge")] == [True, True]
     assert sorted(board_rows(results)) == ["huge", "null"]
     assert (results / "mini" / "previews" / "wave-a.jpg").stat().st_size > 0
+
+
+def test_a_clip_made_by_other_generator_code_is_refused_then_rendered_again(tmp_path, capsys):
+    # A worker that read an edited generator while the suite rendered: its clip names another
+    # generator_version than the one the cache key was made for.
+    (tmp_path / "tiny.yaml").write_text("name: tiny\nnum_frames: 3\n")
+    (tmp_path / "one.yaml").write_text("name: one\nclips:\n  - {id: a, scene: tiny.yaml, "
+                                       "overrides: {generator_version: edited}}\n")
+    render = dict(workers=1, cache_dir=tmp_path / "cache", progress=False, renderer="suites_standin:render_scene")
+    suite = load_suite(tmp_path / "one.yaml", resolve=standin.resolve_scene, versions=Versions("0", "0"))
+    with pytest.raises(SuiteRenderError, match="rendered by other code: its annotations name generator edited, not 0"):
+        render_suite(suite, **render)
+    capsys.readouterr()
+    with pytest.raises(SuiteRenderError):  # never reused: removed, rendered again, refused again
+        render_suite(suite, **render)
+    err = capsys.readouterr().err
+    assert "cached clip a (" in err and "name generator edited, not 0" in err and "rendering it again" in err
+    same_code = load_suite(tmp_path / "one.yaml", resolve=standin.resolve_scene, versions=Versions("edited", "0"))
+    assert len(render_suite(same_code, **render).rendered) == 1
