@@ -67,7 +67,7 @@ std::vector<cv::KeyPoint> corners_at_least(const std::vector<cv::KeyPoint>& keyp
 // points: a neighbour that is a corner only below t has a lower response), in the same order.
 std::vector<cv::KeyPoint> halving_in_one_pass(const cv::Mat& grey, const Params& params, int budget) {
     std::vector<cv::KeyPoint> floor;
-    cv::FAST(grey, floor, std::min(params.fast_threshold, params.fast_min_threshold), true);
+    cv::FAST(grey, floor, params.fast_min_threshold, true);  // callers: floor < fast_threshold
     int threshold = params.fast_threshold;
     while (threshold > params.fast_min_threshold) {
         const auto at = static_cast<size_t>(std::count_if(floor.begin(), floor.end(),
