@@ -122,7 +122,7 @@ class ReferenceCppOriginal(_ReferenceCpp):
 class ReferenceCppWavebench(_ReferenceCpp):
     name = "reference_cpp_wavebench"
     preset = "wavebench"
-    version = "8"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 38,500 px of frame up unchanged); 8: LK window 9 on 2 levels, RANSAC homography at 2 px (speed)
+    version = "9"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 38,500 px of frame up unchanged); 8: LK window 9 on 2 levels, RANSAC homography at 2 px (speed); 9: D only where it is read, its threshold from every 4th pixel (speed)
     uses_platform = True
     description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
                    "a corner budget by frame size, only moving features clustered, blurred motion image, failure checks; eps in metres "
@@ -137,7 +137,7 @@ class ReferenceCppWavebenchBase(ReferenceCppWavebench):
     uses_platform = False
     settings = ("dbscan_eps_metres=0", "parallax_height_m=0", "fast_threshold=20", "upper_motion_test=false",
                 "signal_min_frames=0", "symmetry_test=false", "max_features_per_kpx=0",
-                "lk_window=15", "lk_levels=3", "homography_method=lmeds")
+                "lk_window=15", "lk_levels=3", "homography_method=lmeds", "motion_sparse=false")
     description = "wavebench as it was before issue 10: no platform facts, no symmetry test"
 
 
@@ -187,6 +187,13 @@ class ReferenceCppWavebenchV7Tracking(ReferenceCppWavebench):
     settings = ("lk_window=15", "lk_levels=3", "homography_method=lmeds")
     description = ("wavebench, ablation of v8's speed settings: LK window 15 on 3 levels and the "
                    "LMedS homography, as v7")
+
+
+class ReferenceCppWavebenchDenseMotion(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_dense_motion"
+    settings = ("motion_sparse=false",)
+    description = ("wavebench, ablation of v9's speed setting: the motion image over the whole frame "
+                   "with OpenCV, its threshold from every pixel, as v8")
 
 
 class ReferenceCppWavebenchNoMinFrames(ReferenceCppWavebench):

@@ -59,12 +59,26 @@ std::unique_ptr<const MotionAccumulation> make_motion_accumulation(const Params&
 }
 
 MotionImage::MotionImage(const Params& params, bool use_integral)
-    : params_(params), use_integral_(use_integral), accumulation_(make_motion_accumulation(params)) {}
+    : params_(params), use_integral_(use_integral), accumulation_(make_motion_accumulation(params)) {
+    if (params.motion_sparse) sparse_ = std::make_unique<SparseMotion>(params, !use_integral);
+}
+
+void MotionImage::reset() {
+    history_.clear();
+    sum_.release();
+    if (sparse_) sparse_->reset();
+}
+
+cv::Mat MotionImage::image() const { return sparse_ ? sparse_->image() : motion_; }
 
 void MotionImage::update(const cv::Mat& full_t, const cv::Mat& full_prev, const cv::Matx33d& full_t_to_prev) {
+    frame_size_ = full_t.size();
+    if (sparse_) {
+        sparse_->update(full_t, full_prev, full_t_to_prev);
+        return;
+    }
     cv::Mat grey_t = full_t, grey_prev = full_prev;
     cv::Matx33d t_to_prev = full_t_to_prev;
-    frame_size_ = full_t.size();
     const int s = reduction_for(full_t.cols, params_.motion_max_width);
     if (s > 1) {
         const cv::Size reduced(full_t.cols / s, full_t.rows / s);
@@ -109,12 +123,14 @@ void MotionImage::update(const cv::Mat& full_t, const cv::Mat& full_prev, const 
 }
 
 double MotionImage::at(const cv::Point2d& p) const {
+    if (sparse_) return sparse_->at(p);
     const int x = static_cast<int>(std::floor(p.x / scale_.x)), y = static_cast<int>(std::floor(p.y / scale_.y));
     if (x < 0 || y < 0 || x >= motion_.cols || y >= motion_.rows) return 0.0;
     return motion_.at<unsigned char>(y, x);
 }
 
 double MotionImage::mean_in(const Box& frame_box) const {
+    if (sparse_) return sparse_->mean_in(frame_box);
     // Pixel (x, y) of D is inside when x0 <= x < x1 after rounding the box's edges, in D's
     // pixels, to whole pixels.
     const Box b{frame_box.x0 / scale_.x, frame_box.y0 / scale_.y, frame_box.x1 / scale_.x, frame_box.y1 / scale_.y};

@@ -5,6 +5,8 @@
 // motion_max_width > 0 (ours, for speed): D is computed on both frames reduced by s (a
 // power of two, INTER_AREA), with T conjugated to the reduced pixels and the blur's side
 // divided by s; at() and mean_in() still take frame t-1 pixels and read D at p / s.
+// motion_sparse (ours, for speed): D is a SparseMotion (sparse_motion.hpp), evaluated only
+// where at() and mean_in() read it.
 #pragma once
 #include <deque>
 #include <memory>
@@ -12,6 +14,7 @@
 
 #include "geometry.hpp"
 #include "params.hpp"
+#include "sparse_motion.hpp"
 
 namespace refdet {
 
@@ -34,9 +37,11 @@ public:
     MotionImage(const Params& params, bool use_integral);
     // full_t: frame t; full_prev: frame t-1; full_t_to_prev: T_t^{t-1} in frame pixels.
     void update(const cv::Mat& full_t, const cv::Mat& full_prev, const cv::Matx33d& full_t_to_prev);
-    void reset() { history_.clear(); sum_.release(); }
+    void reset();
 
-    const cv::Mat& image() const { return motion_; }  // CV_8U, frame t-1 pixels reduced by scale()
+    // D as a CV_8U image, frame t-1 pixels reduced by scale() (motion_sparse: every pixel
+    // evaluated, for tests).
+    cv::Mat image() const;
     cv::Point2d scale() const { return scale_; }        // frame pixels per D pixel, x and y
     cv::Size frame_size() const { return frame_size_; } // of the frames D was made from
     // D at a frame t-1 pixel (0 outside the image).
@@ -52,6 +57,7 @@ private:
     cv::Mat sum_;  // CV_16U sum of history_
     cv::Mat motion_, integral_;
     cv::Point2d scale_{1.0, 1.0};
+    std::unique_ptr<SparseMotion> sparse_;  // motion_sparse only
     cv::Size frame_size_;
 };
 

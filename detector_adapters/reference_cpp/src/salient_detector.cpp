@@ -99,9 +99,11 @@ SalientDetector::SalientDetector(const Params& params, bool brute_force)
       size_test_(make_box_size_test(params)),
       metric_(dbscan_metric_of(params)) {}
 
-bool SalientDetector::keep(const Box& b, double mean_motion) const {
-    if (mean_motion < params_.box_min_mean_motion) return false;
-    return size_test_->fits(b);
+std::optional<double> SalientDetector::kept_mean_motion(const Box& b, const Box& b_prev, const MotionImage& d) const {
+    if (!size_test_->fits(b)) return std::nullopt;  // first: D is not read for a box that fails
+    const double mean_motion = d.mean_in(b_prev);
+    if (mean_motion < params_.box_min_mean_motion) return std::nullopt;
+    return mean_motion;
 }
 
 bool SalientDetector::moving(const cv::Point2f& p, const EgoMotion& motion, const MotionImage& d) const {
@@ -145,8 +147,8 @@ std::optional<Observation> SalientDetector::observe_integer(const Box& members, 
     // then inflated about its corner in integers (truncated) and clamped to the frame.
     const Box r{std::clamp(members.x0, 0.0, frame.width - 1.0), std::clamp(members.y0, 0.0, frame.height - 1.0),
                 std::clamp(members.x1, 0.0, frame.width - 1.0), std::clamp(members.y1, 0.0, frame.height - 1.0)};
-    const double mean_motion = d.mean_in(r);
-    if (!keep(r, mean_motion)) return std::nullopt;
+    const std::optional<double> mean_motion = kept_mean_motion(r, r, d);
+    if (!mean_motion) return std::nullopt;
     const int w = static_cast<int>(r.width()), h = static_cast<int>(r.height());
     const int x = static_cast<int>(r.x0 - params_.box_inflate_w / 2 * w);
     const int y = static_cast<int>(r.y0 - params_.box_inflate_h / 2 * h);
@@ -154,19 +156,19 @@ std::optional<Observation> SalientDetector::observe_integer(const Box& members, 
     const int grown_h = static_cast<int>(h * (1 + params_.box_inflate_h));
     const Box b{std::clamp<double>(x, 0, frame.width), std::clamp<double>(y, 0, frame.height),
                 std::clamp<double>(x + grown_w, 0, frame.width), std::clamp<double>(y + grown_h, 0, frame.height)};
-    return Observation{b, mean_motion};
+    return Observation{b, *mean_motion};
 }
 
 std::optional<Observation> SalientDetector::observe(const Box& members, const EgoMotion& motion,
                                                     const MotionImage& d, cv::Size frame) const {
     if (params_.integer_geometry) return observe_integer(members, d, frame);
-    const double mean_motion = d.mean_in(apply_homography(motion.t_to_prev, members));
-    if (!keep(members, mean_motion)) return std::nullopt;
+    const std::optional<double> mean_motion = kept_mean_motion(members, apply_homography(motion.t_to_prev, members), d);
+    if (!mean_motion) return std::nullopt;
     const double grow_w = members.width() * params_.box_inflate_w / 2;
     const double grow_h = members.height() * params_.box_inflate_h / 2;
     const Box b{std::max(0.0, members.x0 - grow_w), std::max(0.0, members.y0 - grow_h),
                 std::min<double>(frame.width, members.x1 + grow_w), std::min<double>(frame.height, members.y1 + grow_h)};
-    return Observation{b, mean_motion};
+    return Observation{b, *mean_motion};
 }
 
 std::vector<Observation> SalientDetector::detect(const FeatureMatches& matches, const EgoMotion& motion,

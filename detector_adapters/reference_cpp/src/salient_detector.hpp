@@ -71,7 +71,9 @@ private:
                                         const MotionImage& d) const;
     std::vector<int> cluster(const std::vector<cv::Point2f>& points, cv::Size frame, std::optional<double> eps_px) const;
     bool moving(const cv::Point2f& p_t, const EgoMotion& motion, const MotionImage& d) const;
-    bool keep(const Box& box, double mean_motion) const;
+    // The box's D_avg (Eq. 1, read over box_prev, the box in frame t-1 pixels) when the box
+    // passes the size test and D_avg >= box_min_mean_motion; else nothing.
+    std::optional<double> kept_mean_motion(const Box& box, const Box& box_prev, const MotionImage& d) const;
 
     const Params& params_;
     bool brute_force_;

@@ -25,6 +25,7 @@
 #include "gesture_classifier.hpp"
 #include "hungarian.hpp"
 #include "motion_image.hpp"
+#include "sparse_motion.hpp"
 #include "params.hpp"
 #include "periodicity.hpp"
 #include "pipeline.hpp"
@@ -926,6 +927,83 @@ void test_motion_reduced() {
     check(throws_config_error([&bad] { bad.validate("test"); }), "motion_max_width must be >= 0");
 }
 
+// motion_sparse (ours, for speed): D only where it is read. On a textured scene seen by a
+// drifting, rotating camera with a moving block: reading D lazily (at points and over boxes
+// in any order) gives exactly the eagerly computed image (the reference path), frame after
+// frame; with the statistic over every pixel it is OpenCV's dense D to within one grey level
+// (its own rounding), and a stride-4 statistic moves the threshold by little.
+void test_motion_sparse() {
+    cv::RNG rng(11);
+    cv::Mat texture(560, 720, CV_8U);
+    rng.fill(texture, cv::RNG::UNIFORM, 0, 256);
+    cv::GaussianBlur(texture, texture, cv::Size(7, 7), 0);
+    cv::normalize(texture, texture, 0, 255, cv::NORM_MINMAX);
+    // Frame k is the texture seen through G_k (frame pixels to texture pixels), a block at 10k px.
+    const auto view = [&texture](int k) {
+        const double a = 0.004 * k, c = std::cos(a), s = std::sin(a);
+        const cv::Matx33d g(c, -s, 30 + 3.0 * k, s, c, 20 + 1.5 * k, 1e-6 * k, 0, 1);
+        cv::Mat frame;
+        cv::warpPerspective(texture, frame, g, cv::Size(640, 480), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP);
+        frame(cv::Rect(100 + 10 * k, 200, 40, 60)).setTo(250);
+        return std::make_pair(frame, g);
+    };
+    Params p;
+    p.motion_threshold_sigmas = 3;
+    p.motion_blur_ksize = 5;
+    p.motion_sparse = true;
+    Params dense_p = p;
+    dense_p.motion_sparse = false;
+    Params strided_p = p;
+    strided_p.motion_stats_stride = 4;
+    MotionImage lazy(p, true), eager(p, false), dense(dense_p, true);
+    SparseMotion full_stats(p, false), strided(strided_p, false);
+    bool lazy_equals_eager = true, near_dense = true, block_found = true, stride_close = true;
+    double worst_share_off = 0;
+    auto prev = view(0);
+    for (int k = 1; k <= 6; ++k) {
+        const auto cur = view(k);
+        const cv::Matx33d t_to_prev = prev.second.inv() * cur.second;  // frame k -> texture -> frame k-1
+        for (MotionImage* d : {&lazy, &eager, &dense}) d->update(cur.first, prev.first, t_to_prev);
+        full_stats.update(cur.first, prev.first, t_to_prev);
+        strided.update(cur.first, prev.first, t_to_prev);
+        for (int i = 0; i < 300; ++i) {
+            const cv::Point2d q(rng.uniform(-5.0, 645.0), rng.uniform(-5.0, 485.0));
+            lazy_equals_eager = lazy_equals_eager && lazy.at(q) == eager.at(q);
+            if (i % 10 == 0) {
+                const Box b{q.x, q.y, q.x + rng.uniform(1.0, 120.0), q.y + rng.uniform(1.0, 120.0)};
+                lazy_equals_eager = lazy_equals_eager && lazy.mean_in(b) == eager.mean_in(b);
+            }
+        }
+        lazy_equals_eager = lazy_equals_eager && cv::countNonZero(lazy.image() != eager.image()) == 0;
+        cv::Mat off;
+        cv::absdiff(eager.image(), dense.image(), off);
+        double most = 0;
+        cv::minMaxLoc(off, nullptr, &most);
+        worst_share_off = std::max(worst_share_off, cv::countNonZero(off) / static_cast<double>(off.total()));
+        near_dense = near_dense && most <= 1;
+        // The block's old and new places (frame k-1 pixels) against the same area of texture.
+        const double on_block = eager.mean_in(Box{88.0 + 10 * k, 200, 145.0 + 10 * k, 260});
+        const double on_texture = eager.mean_in(Box{400, 50, 457, 110});
+        block_found = block_found && on_block > 20 && on_block > 5 * on_texture;
+        const double t1 = full_stats.threshold_of_newest(), t4 = strided.threshold_of_newest();
+        stride_close = stride_close && std::abs(t4 - t1) < 0.05 * t1;
+        prev = cur;
+    }
+    check(lazy_equals_eager, "sparse D: read lazily at points and boxes = computed at every pixel");
+    check(near_dense && worst_share_off < 0.01, "sparse D = OpenCV's dense D within 1 grey level (" +
+          std::to_string(100 * worst_share_off) + " % of pixels differ)");
+    check(block_found, "sparse D: the moving block reads as motion");
+    check(stride_close, "stride-4 statistic: threshold within 5 % of every pixel's");
+    for (const auto& [key, set] : std::vector<std::pair<std::string, std::function<void(Params&)>>>{
+             {"motion_max_width", [](Params& q) { q.motion_max_width = 320; }},
+             {"even blur", [](Params& q) { q.motion_blur_ksize = 4; }},
+             {"stride 0", [](Params& q) { q.motion_stats_stride = 0; }}}) {
+        Params bad = p;
+        set(bad);
+        check(throws_config_error([&bad] { bad.validate("test"); }), "motion_sparse refuses " + key);
+    }
+}
+
 int main() {
     test_dbscan_known_layout();
     test_dbscan_grid_equals_brute_force();
@@ -938,6 +1016,7 @@ int main() {
     test_rescaled_eps();
     test_box_tests_before_inflation();
     test_motion_sum_saturation();
+    test_motion_sparse();
     test_fast_threshold();
     test_corner_budget_by_frame_size();
     test_one_fast_pass_gives_the_halving_corners();
