@@ -67,8 +67,13 @@ int SparseMotion::kept_diff(Diff& d, int x, int y) const {
     return cached;
 }
 
+int SparseMotion::stats_stride(cv::Size frame, int samples) {
+    if (samples <= 0) return 1;
+    return std::max(1, static_cast<int>(std::floor(std::sqrt(static_cast<double>(frame.area()) / samples))));
+}
+
 double SparseMotion::threshold_for(const Diff& d) const {
-    const int s = params_.motion_stats_stride;
+    const int s = stats_stride(d.prev.size(), params_.motion_stats_samples);
     double sum = 0, sum_sq = 0;
     long long n = 0;
     for (int y = s / 2; y < d.prev.rows; y += s)

@@ -6,7 +6,8 @@
 //                 point rounded to 1/32 px and weighted in whole numbers as OpenCV's
 //                 INTER_LINEAR; no data (diff 0) unless its 2x2 footprint lies in the frame;
 //   diff_k(q)   = |warped_k(q) - I^{t_k - 1}(q)|, kept only when > mean + sigmas * sigma of
-//                 diff_k over the pixels (s/2 + i s, s/2 + j s), s = motion_stats_stride;
+//                 diff_k over the pixels (s/2 + i s, s/2 + j s), s from motion_stats_samples
+//                 (stats_stride());
 //   M(q)        = the K newest diffs' sum (16bit, or clamped at 127: 8bit_signed) / K, rounded
 //                 (the diffs are not re-registered, as in MotionImage);
 //   D(q)        = the mean of M over the blur's square around q, rounded, reflected at the
@@ -35,6 +36,8 @@ public:
     double mean_in(const Box& box_prev) const;   // as MotionImage::mean_in
     cv::Mat image() const;                       // D at every pixel (tests, the reference path)
     double threshold_of_newest() const { return history_.empty() ? 0.0 : history_.back().threshold; }
+    // s = floor(sqrt(frame pixels / motion_stats_samples)), at least 1 (1: every pixel).
+    static int stats_stride(cv::Size frame, int samples);
 
 private:
     struct Diff {  // one update's inputs, kept while it is among the K newest

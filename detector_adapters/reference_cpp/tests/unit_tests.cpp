@@ -954,7 +954,7 @@ void test_motion_sparse() {
     Params dense_p = p;
     dense_p.motion_sparse = false;
     Params strided_p = p;
-    strided_p.motion_stats_stride = 4;
+    strided_p.motion_stats_samples = 19200;
     MotionImage lazy(p, true), eager(p, false), dense(dense_p, true);
     SparseMotion full_stats(p, false), strided(strided_p, false);
     bool lazy_equals_eager = true, near_dense = true, block_found = true, stride_close = true;
@@ -994,10 +994,14 @@ void test_motion_sparse() {
           std::to_string(100 * worst_share_off) + " % of pixels differ)");
     check(block_found, "sparse D: the moving block reads as motion");
     check(stride_close, "stride-4 statistic: threshold within 5 % of every pixel's");
+    check(SparseMotion::stats_stride(cv::Size(640, 480), 19200) == 4 &&
+              SparseMotion::stats_stride(cv::Size(160, 120), 19200) == 1 &&
+              SparseMotion::stats_stride(cv::Size(1280, 720), 19200) == 6 &&
+              SparseMotion::stats_stride(cv::Size(640, 480), 0) == 1, "stats stride from the sample count");
     for (const auto& [key, set] : std::vector<std::pair<std::string, std::function<void(Params&)>>>{
              {"motion_max_width", [](Params& q) { q.motion_max_width = 320; }},
              {"even blur", [](Params& q) { q.motion_blur_ksize = 4; }},
-             {"stride 0", [](Params& q) { q.motion_stats_stride = 0; }}}) {
+             {"negative samples", [](Params& q) { q.motion_stats_samples = -1; }}}) {
         Params bad = p;
         set(bad);
         check(throws_config_error([&bad] { bad.validate("test"); }), "motion_sparse refuses " + key);
