@@ -157,8 +157,8 @@ def test_same_frames_give_byte_identical_output(binary, clips):
 @pytest.mark.parametrize("settings", [
     [], ["--preset", "original"], list(TUNED),
     ["--preset", "wavebench", "--set", "dbscan_eps=0.05"],  # small fixed eps: many grid cells
-    ["--set", "motion_sparse=true"],  # lazy D = D at every pixel, without the blur (wavebench: with it)
-    ["--preset", "wavebench", "--set", "motion_sparse=false"],  # v8's dense D
+    ["--set", "motion_sparse=true", "--set", "motion_stats_samples=4800"],  # lazy D = every pixel's, no blur
+    ["--preset", "wavebench", "--set", "motion_stats_samples=4800"],  # the sparse D on this 256x192 clip
 ])
 def test_fast_path_equals_reference_path(binary, clips, settings):
     fast = untimed_stdout(binary, clips["wave"], *settings)

@@ -69,11 +69,12 @@ void MotionImage::reset() {
     if (sparse_) sparse_->reset();
 }
 
-cv::Mat MotionImage::image() const { return sparse_ ? sparse_->image() : motion_; }
+cv::Mat MotionImage::image() const { return sparse_in_use_ ? sparse_->image() : motion_; }
 
 void MotionImage::update(const cv::Mat& full_t, const cv::Mat& full_prev, const cv::Matx33d& full_t_to_prev) {
     frame_size_ = full_t.size();
-    if (sparse_) {
+    sparse_in_use_ = sparse_ && SparseMotion::stats_stride(frame_size_, params_.motion_stats_samples) > 1;
+    if (sparse_in_use_) {
         sparse_->update(full_t, full_prev, full_t_to_prev);
         return;
     }
@@ -123,14 +124,14 @@ void MotionImage::update(const cv::Mat& full_t, const cv::Mat& full_prev, const 
 }
 
 double MotionImage::at(const cv::Point2d& p) const {
-    if (sparse_) return sparse_->at(p);
+    if (sparse_in_use_) return sparse_->at(p);
     const int x = static_cast<int>(std::floor(p.x / scale_.x)), y = static_cast<int>(std::floor(p.y / scale_.y));
     if (x < 0 || y < 0 || x >= motion_.cols || y >= motion_.rows) return 0.0;
     return motion_.at<unsigned char>(y, x);
 }
 
 double MotionImage::mean_in(const Box& frame_box) const {
-    if (sparse_) return sparse_->mean_in(frame_box);
+    if (sparse_in_use_) return sparse_->mean_in(frame_box);
     // Pixel (x, y) of D is inside when x0 <= x < x1 after rounding the box's edges, in D's
     // pixels, to whole pixels.
     const Box b{frame_box.x0 / scale_.x, frame_box.y0 / scale_.y, frame_box.x1 / scale_.x, frame_box.y1 / scale_.y};

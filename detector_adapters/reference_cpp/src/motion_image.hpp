@@ -6,7 +6,9 @@
 // power of two, INTER_AREA), with T conjugated to the reduced pixels and the blur's side
 // divided by s; at() and mean_in() still take frame t-1 pixels and read D at p / s.
 // motion_sparse (ours, for speed): D is a SparseMotion (sparse_motion.hpp), evaluated only
-// where at() and mean_in() read it.
+// where at() and mean_in() read it, on frames whose threshold statistic is taken on a grid
+// sparser than every pixel; on smaller frames (stride 1) the whole diff is needed for the
+// statistic anyway, and D is the dense one above.
 #pragma once
 #include <deque>
 #include <memory>
@@ -58,6 +60,7 @@ private:
     cv::Mat motion_, integral_;
     cv::Point2d scale_{1.0, 1.0};
     std::unique_ptr<SparseMotion> sparse_;  // motion_sparse only
+    bool sparse_in_use_ = false;            // sparse_ and this frame size's stride > 1
     cv::Size frame_size_;
 };
 

@@ -931,7 +931,8 @@ void test_motion_reduced() {
 // drifting, rotating camera with a moving block: reading D lazily (at points and over boxes
 // in any order) gives exactly the eagerly computed image (the reference path), frame after
 // frame; with the statistic over every pixel it is OpenCV's dense D to within one grey level
-// (its own rounding), and a stride-4 statistic moves the threshold by little.
+// (its own rounding), and a stride-4 statistic moves the threshold by little. A frame whose
+// statistic needs every pixel keeps the dense D.
 void test_motion_sparse() {
     cv::RNG rng(11);
     cv::Mat texture(560, 720, CV_8U);
@@ -954,16 +955,19 @@ void test_motion_sparse() {
     Params dense_p = p;
     dense_p.motion_sparse = false;
     Params strided_p = p;
-    strided_p.motion_stats_samples = 19200;
-    MotionImage lazy(p, true), eager(p, false), dense(dense_p, true);
-    SparseMotion full_stats(p, false), strided(strided_p, false);
+    strided_p.motion_stats_samples = 19200;  // every 4th pixel of 640x480
+    MotionImage lazy(strided_p, true), eager(strided_p, false), dense(dense_p, true);
+    MotionImage every_pixel(p, true);  // motion_sparse, but stride 1 on this frame: the dense D
+    SparseMotion full_stats(p, true), strided(strided_p, false);
     bool lazy_equals_eager = true, near_dense = true, block_found = true, stride_close = true;
+    bool dense_when_every_pixel = true;
     double worst_share_off = 0;
     auto prev = view(0);
     for (int k = 1; k <= 6; ++k) {
         const auto cur = view(k);
         const cv::Matx33d t_to_prev = prev.second.inv() * cur.second;  // frame k -> texture -> frame k-1
-        for (MotionImage* d : {&lazy, &eager, &dense}) d->update(cur.first, prev.first, t_to_prev);
+        for (MotionImage* d : {&lazy, &eager, &dense, &every_pixel}) d->update(cur.first, prev.first, t_to_prev);
+        dense_when_every_pixel = dense_when_every_pixel && cv::countNonZero(every_pixel.image() != dense.image()) == 0;
         full_stats.update(cur.first, prev.first, t_to_prev);
         strided.update(cur.first, prev.first, t_to_prev);
         for (int i = 0; i < 300; ++i) {
@@ -976,7 +980,7 @@ void test_motion_sparse() {
         }
         lazy_equals_eager = lazy_equals_eager && cv::countNonZero(lazy.image() != eager.image()) == 0;
         cv::Mat off;
-        cv::absdiff(eager.image(), dense.image(), off);
+        cv::absdiff(full_stats.image(), dense.image(), off);
         double most = 0;
         cv::minMaxLoc(off, nullptr, &most);
         worst_share_off = std::max(worst_share_off, cv::countNonZero(off) / static_cast<double>(off.total()));
@@ -985,6 +989,7 @@ void test_motion_sparse() {
         const double on_block = eager.mean_in(Box{88.0 + 10 * k, 200, 145.0 + 10 * k, 260});
         const double on_texture = eager.mean_in(Box{400, 50, 457, 110});
         block_found = block_found && on_block > 20 && on_block > 5 * on_texture;
+        lazy_equals_eager = lazy_equals_eager && lazy.mean_in(Box{88.0 + 10 * k, 200, 145.0 + 10 * k, 260}) == on_block;
         const double t1 = full_stats.threshold_of_newest(), t4 = strided.threshold_of_newest();
         stride_close = stride_close && std::abs(t4 - t1) < 0.05 * t1;
         prev = cur;
@@ -993,6 +998,7 @@ void test_motion_sparse() {
     check(near_dense && worst_share_off < 0.01, "sparse D = OpenCV's dense D within 1 grey level (" +
           std::to_string(100 * worst_share_off) + " % of pixels differ)");
     check(block_found, "sparse D: the moving block reads as motion");
+    check(dense_when_every_pixel, "motion_sparse with every pixel's statistic: the dense D");
     check(stride_close, "stride-4 statistic: threshold within 5 % of every pixel's");
     check(SparseMotion::stats_stride(cv::Size(640, 480), 19200) == 4 &&
               SparseMotion::stats_stride(cv::Size(160, 120), 19200) == 1 &&
