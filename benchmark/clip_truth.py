@@ -12,13 +12,21 @@ from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
+import yaml
 
 from detector_adapters.signalling import SIGNAL_ACTION, is_signalling
 
 from clipformat.check import ClipFolderError, read_annotations, read_complete
 from clipformat.names import SAFE_NAME
 
-CONDITION_KEYS = ("altitude_m", "light", "shake", "distractors")
+# A clip's conditions: from annotations.json's "conditions"; the last two, when it does not
+# state them, from the rendered clip's scene.resolved.yaml (sweep axes; n/a on real footage).
+CONDITION_KEYS = ("altitude_m", "light", "sun_elevation_deg", "wind_strength", "shake", "distractors",
+                  "gimbal_shake_deg", "ground")
+SCENE_CONDITIONS = {"gimbal_shake_deg": ("shake", "gimbal_deg"), "ground": ("world", "ground", "kind")}
+# Numeric conditions the sweeps vary: the page plots DR against each that takes two values or more.
+SWEPT_CONDITIONS = {"altitude_m": "altitude (m)", "sun_elevation_deg": "sun elevation (degrees)",
+                    "gimbal_shake_deg": "gimbal shake (rms degrees per axis)", "wind_strength": "wind strength"}
 
 
 class ClipError(ValueError):
@@ -129,6 +137,26 @@ def load_clip(clip_dir: str | Path) -> ClipTruth:
     return truth_from_annotations(checked_annotations(clip_dir), clip_dir)
 
 
+def clip_conditions(ann: dict, clip_dir: Path) -> dict:
+    written = ann.get("conditions") or {}
+    conditions = {k: written.get(k) for k in CONDITION_KEYS}
+    scene_path = Path(clip_dir) / "scene.resolved.yaml"
+    scene = {}
+    if scene_path.is_file() and any(conditions[k] is None for k in SCENE_CONDITIONS):
+        try:
+            scene = yaml.safe_load(scene_path.read_text()) or {}
+        except (OSError, yaml.YAMLError) as exc:
+            raise ClipError(f"{scene_path}: cannot read: {exc}") from None
+    for key, path in SCENE_CONDITIONS.items():
+        if conditions[key] is not None:
+            continue
+        value = scene
+        for part in path:
+            value = value.get(part) if isinstance(value, dict) else None
+        conditions[key] = value if isinstance(value, (int, float, str)) and not isinstance(value, bool) else None
+    return conditions
+
+
 def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
     ann_path = clip_dir / "annotations.json"
     for key in ("fps", "num_frames", "frames"):
@@ -166,7 +194,7 @@ def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:
     return ClipTruth(
         clip_id=clip_id, path=clip_dir, fps=float(ann["fps"]),
         width=int(ann.get("width", 0)), height=int(ann.get("height", 0)), num_frames=num_frames,
-        conditions={k: (ann.get("conditions") or {}).get(k) for k in CONDITION_KEYS},
+        conditions=clip_conditions(ann, clip_dir),
         generator_version=str(ann.get("generator_version", "?")),
         blender_version=str(ann.get("blender_version", "?")),
         frames=frames, camera_centres=None if np.isnan(centres).all() else centres,

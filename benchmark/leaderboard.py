@@ -43,7 +43,7 @@ def condition_value(value) -> str:
 
 
 def breakdown(results: list[dict]) -> dict:
-    """{condition: {value: metrics}} for altitude, light, shake and distractors."""
+    """{condition: {value: metrics}} for every condition of CONDITION_KEYS."""
     out = {}
     for key in CONDITION_KEYS:
         groups = defaultdict(list)
@@ -327,7 +327,7 @@ def markdown(board: dict, media: dict | None = None) -> str:
         if len(comparisons) > len(shown):
             lines += ["", f"The smallest {len(shown)} p-values of {len(comparisons)}; every comparison is in leaderboard.json (`paired`)."]
     for key in CONDITION_KEYS:
-        values = sorted({v for row in board["rows"] for v in row["breakdown"][key]}, key=lambda v: condition_order((v,)))
+        values = sorted({v for row in board["rows"] for v in row["breakdown"].get(key, {})}, key=lambda v: condition_order((v,)))
         if len(values) < 2:
             continue
         lines += ["", f"## By {key}", "", "| adapter | " + " | ".join(values) + " |", "|---|" + "---|" * len(values)]

@@ -21,7 +21,7 @@ from .leaderboard import (NO_PREVIEW, NO_VIDEO, PAIRED_SHOWN, UPPER_BOUND_NOTE, 
 from .metrics import BREAKDOWN_COLUMNS, CLIP_RATES, COLUMNS  # noqa: E402
 from clipformat.files import atomic_write_bytes  # noqa: E402
 from .sim_real import load_comparisons, sim_real_html  # noqa: E402
-from .clip_truth import CONDITION_KEYS  # noqa: E402
+from .clip_truth import CONDITION_KEYS, SWEPT_CONDITIONS  # noqa: E402
 
 STYLE = """
 body { font-family: sans-serif; margin: 2em; color: #222; }
@@ -46,12 +46,24 @@ def _save(fig, path: Path) -> None:
     tmp.replace(path)
 
 
-def plot_detection_vs_altitude(board: dict, path: Path) -> None:
-    """DR per altitude with its 95 % Wilson interval as a band (an error bar where one altitude)."""
+def numeric_values(board: dict, key: str) -> set:
+    values = set()
+    for row in board["rows"]:
+        for value in row["breakdown"].get(key, {}):
+            try:
+                values.add(float(value))
+            except ValueError:
+                pass
+    return values
+
+
+def plot_detection_vs(key: str, board: dict, path: Path) -> None:
+    """DR per value of a numeric condition with its 95 % Wilson interval as a band (an error bar
+    where one value)."""
     fig, ax = plt.subplots(figsize=(6, 3.5))
     for row in board["rows"]:
         points = []
-        for value, m in row["breakdown"]["altitude_m"].items():
+        for value, m in row["breakdown"].get(key, {}).items():
             r = (m.get("rates") or {}).get("dr")
             if value != "n/a" and m["dr"] is not None:
                 points.append((float(value), m["dr"], (r or {}).get("ci95") or [m["dr"], m["dr"]]))
@@ -66,14 +78,14 @@ def plot_detection_vs_altitude(board: dict, path: Path) -> None:
         else:
             ax.errorbar(xs, ys, yerr=[[max(0.0, ys[0] - lows[0])], [max(0.0, highs[0] - ys[0])]],
                         color=line.get_color(), capsize=3)
-    ax.set_xlabel("altitude (m)")
+    ax.set_xlabel(SWEPT_CONDITIONS[key])
     ax.set_ylabel("detection rate (%), 95 % Wilson band")
     ax.set_ylim(-5, 105)
     ax.grid(alpha=0.3)
     if ax.lines:
         ax.legend(fontsize=7)
     else:
-        ax.text(0.5, 0.5, "no waving clips with an altitude", ha="center", transform=ax.transAxes)
+        ax.text(0.5, 0.5, f"no waving clips with a value of {key}", ha="center", transform=ax.transAxes)
     _save(fig, path)
 
 
@@ -106,9 +118,17 @@ def plot_runtime(board: dict, path: Path) -> None:
     _save(fig, path)
 
 
-PLOTS = (("detection_vs_altitude.png", "Detection rate against altitude", plot_detection_vs_altitude),
-         ("time_to_detection.png", "Time to first correct detection after the gesture starts", plot_time_to_detection),
-         ("runtime.png", "Runtime per frame", plot_runtime))
+def plots_for(board: dict) -> list[tuple]:
+    """(file, title, plot) for the page: DR against altitude always, against every other swept
+    condition that takes two values or more, then time to detection and runtime."""
+    plots = []
+    for key, label in SWEPT_CONDITIONS.items():
+        if key == "altitude_m" or len(numeric_values(board, key)) >= 2:
+            name = "altitude" if key == "altitude_m" else key
+            plots.append((f"detection_vs_{name}.png", f"Detection rate against {label}",
+                          lambda b, p, k=key: plot_detection_vs(k, b, p)))
+    return plots + [("time_to_detection.png", "Time to first correct detection after the gesture starts", plot_time_to_detection),
+                    ("runtime.png", "Runtime per frame", plot_runtime)]
 
 
 def _table(rows: list[dict], columns, metrics_of) -> str:
@@ -216,11 +236,13 @@ def page(board: dict, media: dict, sim_real: list[dict] = ()) -> str:
     parts.append("<ul class='notes' id='notes'>" + "".join(f"<li>{e(n)}</li>" for n in reading_notes(board)) + "</ul>")
     parts.append(paired_section(board))
     parts += [sim_real_html(c, board) for c in sim_real]
-    for name, title, _ in PLOTS:
+    for name, title, _ in plots_for(board):
         parts.append(f"<h3>{e(title)}</h3><img class='plot' src='plots/{name}' alt='{e(title)}'>")
     parts.append(stage_table(board))
     for key in CONDITION_KEYS:
-        values = sorted({v for row in board["rows"] for v in row["breakdown"][key]}, key=lambda v: condition_order((v,)))
+        values = sorted({v for row in board["rows"] for v in row["breakdown"].get(key, {})}, key=lambda v: condition_order((v,)))
+        if values == ["n/a"]:
+            continue  # a condition no clip states (real footage has no altitude or sun)
         for value in values:
             parts.append(f"<h3>{e(key)} = {e(value)}</h3>")
             parts.append(_table(board["rows"], BREAKDOWN_COLUMNS, lambda row, k=key, v=value: row["breakdown"][k].get(v)))
@@ -256,7 +278,7 @@ def copy_videos(out_dir: Path, truths) -> None:
 
 def write_page(board: dict, out_dir: Path) -> Path:
     out_dir = Path(out_dir)
-    for name, _, plot in PLOTS:
+    for name, _, plot in plots_for(board):
         plot(board, out_dir / "plots" / name)
     path = out_dir / "index.html"
     atomic_write_bytes(path, page(board, clip_media(out_dir, board["clips"]), load_comparisons(out_dir)).encode())

@@ -147,3 +147,30 @@ def test_leaderboard_page_shows_the_table_and_every_image_loads(tmp_path, browse
     (broken / "previews" / "walk.jpg").unlink()
     widths = {i["src"]: i["width"] for i in browser.page_facts((broken / "index.html").as_uri())["images"]}
     assert widths["previews/walk.jpg"] == 0 and widths["previews/wave.jpg"] > 0
+
+
+def test_sweep_axes_are_conditions_with_their_own_plots(tmp_path):
+    """A sweep's axes (sun elevation from the annotations, gimbal shake from scene.resolved.yaml)
+    are breakdown conditions, and each that takes two values gets a DR plot; one that no clip
+    states gets neither a plot nor a table."""
+    clips = tmp_path / "sweep-suite"
+    clips.mkdir()
+    for sun, gimbal in ((15, 0.1), (45, 0.1), (75, 0.8)):
+        clip = write_clip(clips, f"wave-sun{sun}", [Figure(1, "wave_both", 80, 90)], num_frames=12, fps=15.0,
+                          conditions={"altitude_m": 12.0, "light": "sunny", "shake": "medium",
+                                      "distractors": "none", "sun_elevation_deg": float(sun)})
+        (clip / "scene.resolved.yaml").write_text(f"shake: {{level: medium, gimbal_deg: {gimbal}}}\n"
+                                                  "world: {ground: {kind: stubble}}\n")
+    assert wavebench(["run", "--clips", str(clips), "--results", str(tmp_path / "r"), "--adapters", "oracle,null"]) == 0
+    out = tmp_path / "r" / "sweep-suite"
+    oracle = next(r for r in json.loads((out / "leaderboard.json").read_text())["rows"] if r["adapter"] == "oracle")
+    assert set(oracle["breakdown"]["sun_elevation_deg"]) == {"15", "45", "75"}
+    assert oracle["breakdown"]["gimbal_shake_deg"]["0.1"]["dr"] == 1.0 and set(oracle["breakdown"]["ground"]) == {"stubble"}
+    assert set(oracle["breakdown"]["wind_strength"]) == {"n/a"}
+    plots = {p.name for p in (out / "plots").iterdir()}
+    assert {"detection_vs_altitude.png", "detection_vs_sun_elevation_deg.png", "detection_vs_gimbal_shake_deg.png"} <= plots
+    assert "detection_vs_wind_strength.png" not in plots
+    page = (out / "index.html").read_text()
+    assert "plots/detection_vs_sun_elevation_deg.png" in page and "sun elevation (degrees)" in page
+    assert "wind_strength = n/a" not in page and "sun_elevation_deg = 45" in page
+    assert "## By sun_elevation_deg" in (out / "leaderboard.md").read_text()
