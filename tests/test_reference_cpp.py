@@ -383,3 +383,16 @@ def test_signal_min_frames_delays_each_signal_run(binary, clips):
                 assert t["rejected"] == f"not yet the signal: periodic and stationary for {runs[t['id']]} of 8 frames"
                 checked += 1
     assert checked >= 7 and any(signal_tracks(r) for r in held)
+
+
+def test_clip_benchmark_times_presets_side_by_side_on_a_clip_folder(binary, tmp_path, capsys):
+    from benchmark import bench_cpp_clips
+    from handmade_clips import Figure, write_clip
+
+    clip = write_clip(tmp_path, "wave", [Figure(1, "wave_both", 80, 90)], num_frames=20, fps=15.0)
+    assert bench_cpp_clips.main([str(clip), "--repeats", "1", "--presets", "wavebench,paper"]) == 0
+    rows = {line.split()[0]: line.split()[1:] for line in capsys.readouterr().out.splitlines()
+            if line.strip().startswith(("wavebench ", "paper "))}
+    assert float(rows["wavebench"][0]) > 0 and float(rows["wavebench"][1]) == 1.0 and float(rows["paper"][0]) > 0
+    assert bench_cpp_clips.main([str(tmp_path / "missing")]) == 2
+    assert "missing" in capsys.readouterr().err
