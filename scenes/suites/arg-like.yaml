@@ -1,10 +1,13 @@
-# UCF-ARG aerial analogue at the paper's size: 12 actors x 4 directions x wave, walk, run = 144 clips of 10 s (Tables II, III: 48 clips per action).
+# UCF-ARG aerial analogue: 3 actors x 4 directions x wave, walk, run = 36 clips of 6 s at 15 fps
+# (12 per action; the paper's Tables II, III have 48). Sized to render in 1.5-2 h with two
+# workers on a 2-core machine (3,240 frames of 960x540, est. 3.5-4 s per frame per worker),
+# in resumable parts; the paper's 144 clips of 10 s at 30 fps would take about a day.
 # UCF-ARG aerial (paper Sec. IV-A): a camera under a helium balloon, 960x540 at 30 fps,
 # fast and sudden camera motion, shadows, people under 5 % of the image. Each action is
 # performed in four directions (here: the way the person faces or walks). An "actor" is
 # a seed: it draws the person's body and outfit.
 name: arg-like
-description: "UCF-ARG aerial analogue at the paper's size: 12 actors x 4 directions x wave, walk, run = 144 clips of 10 s (Tables II, III: 48 clips per action)"
+description: "UCF-ARG aerial analogue: 3 actors x 4 directions x wave, walk, run = 36 clips of 6 s at 15 fps (Tables II, III: the paper has 48 clips per action, here 12)"
 preset: final
 paper: {table: "II, III", dataset: UCF-ARG aerial, clips_per_action: 48, detection_rate: 0.5625,
         fdr_wave: 0.0416, miss_rate: 0.3958, fdr_walk: 0.1667, fdr_run: 0.0}
@@ -13,7 +16,7 @@ clips:
       scene: bases/arg.yaml
       id: "arg-wave-{direction}-a{actor}"
       tags: {action: wave_both}
-      overrides: {duration: 10.0}
+      overrides: {duration: 6.0, camera.fps: 15}
       axes:
         direction:
           key: actors
@@ -22,12 +25,12 @@ clips:
             east: [{id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: 0}]
             north: [{id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: 90}]
             west: [{id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: 180}]
-        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]}
+        actor: {key: seed, values: [1, 2, 3]}
   - sweep:
       scene: bases/arg.yaml
       id: "arg-walk-{direction}-a{actor}"
       tags: {action: walk}
-      overrides: {duration: 10.0}
+      overrides: {duration: 6.0, camera.fps: 15}
       axes:
         direction:
           key: actors
@@ -36,12 +39,12 @@ clips:
             east: [{id: 1, action: walk, path: [[-4.0, 0.0], [4.0, 0.0]]}]
             north: [{id: 1, action: walk, path: [[0.0, -3.0], [0.0, 3.0]]}]
             west: [{id: 1, action: walk, path: [[4.0, 0.0], [-4.0, 0.0]]}]
-        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]}
+        actor: {key: seed, values: [1, 2, 3]}
   - sweep:
       scene: bases/arg.yaml
       id: "arg-run-{direction}-a{actor}"
       tags: {action: run}
-      overrides: {duration: 10.0}
+      overrides: {duration: 6.0, camera.fps: 15}
       axes:
         direction:
           key: actors
@@ -50,4 +53,4 @@ clips:
             east: [{id: 1, action: run, path: [[-4.0, 0.0], [4.0, 0.0]]}]
             north: [{id: 1, action: run, path: [[0.0, -3.0], [0.0, 3.0]]}]
             west: [{id: 1, action: run, path: [[4.0, 0.0], [-4.0, 0.0]]}]
-        actor: {key: seed, values: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12]}
+        actor: {key: seed, values: [1, 2, 3]}
