@@ -266,7 +266,7 @@ def paired_lines(board: dict) -> tuple[list[str], list[dict]]:
 
 def clip_conditions(entry: dict) -> str:
     conditions = entry["conditions"]
-    parts = [f"{key} {condition_value(conditions[key])}" for key in CONDITION_KEYS if key in conditions]
+    parts = [f"{key} {condition_value(conditions[key])}" for key in CONDITION_KEYS if conditions.get(key) is not None]
     return ", ".join(parts) or "n/a"
 
 
