@@ -61,24 +61,35 @@ std::vector<cv::KeyPoint> corners_at_least(const std::vector<cv::KeyPoint>& keyp
     return kept;
 }
 
-// One FAST pass at the floor gives every pass's corners: OpenCV's FAST response is the
-// largest threshold at which the point is still a corner, so the corners at threshold t are
-// the floor's corners with response >= t (non-maximum suppression among them keeps the same
-// points: a neighbour that is a corner only below t has a lower response), in the same order.
-std::vector<cv::KeyPoint> halving_in_one_pass(const cv::Mat& grey, const Params& params, int budget) {
-    std::vector<cv::KeyPoint> floor;
-    cv::FAST(grey, floor, params.fast_min_threshold, true);  // callers: floor < fast_threshold
-    int threshold = params.fast_threshold;
-    while (threshold > params.fast_min_threshold) {
-        const auto at = static_cast<size_t>(std::count_if(floor.begin(), floor.end(),
-            [threshold](const cv::KeyPoint& k) { return k.response >= threshold; }));
-        if (enough_corners(at, budget)) break;
-        threshold = next_halving(threshold, params.fast_min_threshold);
-    }
-    return threshold > params.fast_min_threshold ? corners_at_least(floor, threshold) : floor;
-}
-
 }  // namespace
+
+// One FAST pass at a threshold p of the halving's sequence gives every later pass's corners
+// down to p: OpenCV's FAST response is the largest threshold at which the point is still a
+// corner, so the corners at threshold t >= p are the p pass's corners with response >= t
+// (non-maximum suppression among them keeps the same points: a neighbour that is a corner
+// only below t has a lower response), in the same order. The pass runs at the threshold the
+// previous frame stopped at (consecutive frames are alike); when the halving goes below it,
+// a second pass runs at the floor. Either way the corners are the halving's.
+std::vector<cv::KeyPoint> FeatureTracker::halving_from_last_stop(const cv::Mat& grey, int budget) {
+    const int floor = params_.fast_min_threshold;  // the caller checked floor < fast_threshold
+    int pass_at = std::clamp(last_stop_, floor, params_.fast_threshold);
+    while (true) {
+        std::vector<cv::KeyPoint> found;
+        cv::FAST(grey, found, pass_at, true);
+        int threshold = params_.fast_threshold;
+        while (threshold > pass_at) {
+            const auto at = static_cast<size_t>(std::count_if(found.begin(), found.end(),
+                [threshold](const cv::KeyPoint& k) { return k.response >= threshold; }));
+            if (enough_corners(at, budget)) break;
+            threshold = next_halving(threshold, floor);
+        }
+        if (threshold > pass_at || enough_corners(found.size(), budget) || pass_at == floor) {
+            last_stop_ = threshold;
+            return threshold > pass_at ? corners_at_least(found, threshold) : found;
+        }
+        pass_at = floor;  // the halving goes on below this pass: everything it can reach
+    }
+}
 
 int corner_budget(const Params& params, cv::Size frame) {
     if (params.max_features_per_kpx <= 0) return params.max_features;
@@ -99,6 +110,7 @@ void FeatureTracker::reset() {
     prev_grey_.release();
     prev_pyramid_.clear();
     prev_corners_.clear();
+    last_stop_ = 0;
 }
 
 std::vector<cv::KeyPoint> FeatureTracker::halving_by_passes(const cv::Mat& grey, int budget) const {
@@ -114,13 +126,13 @@ std::vector<cv::KeyPoint> FeatureTracker::halving_by_passes(const cv::Mat& grey,
     }
 }
 
-std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) const {
+std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) {
     // fast_min_threshold = 0: one pass at fast_threshold. Otherwise low-texture frames
     // (grass, sky) get the threshold halved until there are budget / 2 corners or the
     // floor is reached.
     const int budget = corner_budget(params_, grey.size());
     const bool halving = params_.fast_min_threshold > 0 && params_.fast_min_threshold < params_.fast_threshold;
-    std::vector<cv::KeyPoint> keypoints = fast_path_ && halving ? halving_in_one_pass(grey, params_, budget)
+    std::vector<cv::KeyPoint> keypoints = fast_path_ && halving ? halving_from_last_stop(grey, budget)
                                                                 : halving_by_passes(grey, budget);
     return corner_order_->select(std::move(keypoints), budget);
 }

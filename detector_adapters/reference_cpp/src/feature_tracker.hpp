@@ -33,7 +33,8 @@ class FeatureTracker {
 public:
     // fast_path = false: the reference path. LK builds both pyramids itself each frame, and
     // the FAST threshold halving runs FAST once per threshold. The fast path keeps each
-    // frame's pyramid for the next and runs FAST once, at the floor (same corners).
+    // frame's pyramid for the next and runs FAST once at the threshold the last frame's
+    // halving stopped at, again at the floor only when it goes lower (same corners).
     FeatureTracker(const Params& params, bool fast_path);
     // Tracks the previous frame's corners into `grey` (none on the first frame), then
     // detects this frame's corners for the next call.
@@ -41,8 +42,9 @@ public:
     void reset();
 
 private:
-    std::vector<cv::Point2f> detect(const cv::Mat& grey) const;
+    std::vector<cv::Point2f> detect(const cv::Mat& grey);
     std::vector<cv::KeyPoint> halving_by_passes(const cv::Mat& grey, int budget) const;
+    std::vector<cv::KeyPoint> halving_from_last_stop(const cv::Mat& grey, int budget);
 
     const Params& params_;
     bool fast_path_;
@@ -50,6 +52,7 @@ private:
     cv::Mat prev_grey_;
     std::vector<cv::Mat> prev_pyramid_;
     std::vector<cv::Point2f> prev_corners_;
+    int last_stop_ = 0;  // the threshold the last frame's halving stopped at (0: none yet, the floor)
 };
 
 }  // namespace refdet

@@ -430,7 +430,8 @@ void test_corner_budget_by_frame_size() {
 void test_one_fast_pass_gives_the_halving_corners() {
     // Textures of falling contrast, so the halving stops at 30, 15, 7 and the floor 5 in turn
     // (250 corners wanted; FAST finds 525 at 30, 268 at 15, 327 at 7, 53 at 5);
-    // the fast path (one FAST pass at the floor) must keep the same corners in the same order.
+    // the fast path (one FAST pass at the last frame's stop, then at the floor if the halving
+    // goes lower) must keep the same corners in the same order.
     Params p;
     p.fast_min_threshold = 5;
     int stops = 0;
@@ -445,7 +446,21 @@ void test_one_fast_pass_gives_the_halving_corners() {
         fast.track(img);
         reference.track(img);
         const FeatureMatches a = fast.track(shifted), b = reference.track(shifted);
-        const bool same = a.prev == b.prev && a.cur == b.cur;
+        bool same = a.prev == b.prev && a.cur == b.cur;
+        // Starting from every other texture's stop (the fast path passes FAST at the last
+        // frame's stop first), the corners are the same again.
+        for (int before : {200, 80, 40, 20}) {
+            cv::Mat other(120, 160, CV_8U);
+            cv::RNG other_rng(11 + before);
+            other_rng.fill(other, cv::RNG::UNIFORM, 128 - before / 2, 128 + before / 2 + 1);
+            cv::GaussianBlur(other, other, cv::Size(3, 3), 0);
+            FeatureTracker primed(p, true), primed_reference(p, false);
+            primed.track(other);
+            primed_reference.track(other);
+            const FeatureMatches c = primed.track(img), d = primed_reference.track(img);
+            const FeatureMatches e = primed.track(shifted), f = primed_reference.track(shifted);
+            same = same && c.cur == d.cur && e.prev == f.prev && e.cur == f.cur;
+        }
         check(same && !a.prev.empty(), "one FAST pass = the halving's passes, contrast " + std::to_string(contrast) +
               " (" + std::to_string(a.prev.size()) + " vs " + std::to_string(b.prev.size()) + " corners)");
         stops += same;
