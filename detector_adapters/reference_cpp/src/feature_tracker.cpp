@@ -145,15 +145,14 @@ FeatureMatches FeatureTracker::track(const cv::Mat& grey) {
     FeatureMatches matches;
     if (!prev_corners_.empty()) {
         std::vector<cv::Point2f> next;
-        std::vector<unsigned char> status;
-        std::vector<float> error;
+        std::vector<unsigned char> status;  // LK's per-point error is not asked for: not computed
         const cv::TermCriteria criteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS,
                                         params_.lk_iterations, params_.lk_epsilon);
         if (fast_path_)
-            cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid, prev_corners_, next, status, error,
+            cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid, prev_corners_, next, status, cv::noArray(),
                                      window, params_.lk_levels, criteria);
         else
-            cv::calcOpticalFlowPyrLK(prev_grey_, grey, prev_corners_, next, status, error, window,
+            cv::calcOpticalFlowPyrLK(prev_grey_, grey, prev_corners_, next, status, cv::noArray(), window,
                                      params_.lk_levels, criteria);
         const cv::Rect2f frame(0, 0, static_cast<float>(grey.cols), static_cast<float>(grey.rows));
         for (size_t i = 0; i < next.size(); ++i) {
