@@ -26,12 +26,14 @@ from .clip_truth import ClipError, checked_annotations
 from .sandbox import platform_facts
 
 
-def clip_source(clip_dir: Path, scratch: Path) -> list[str]:
-    """The binary's input arguments for a clip folder, its platform facts written to `scratch`."""
+def clip_source(clip_dir: Path, scratch: Path) -> tuple[str, list[str]]:
+    """The clip's id, and the binary's input arguments for it (its platform facts written to
+    `scratch`)."""
     annotations = checked_annotations(clip_dir)
     facts = scratch / f"{clip_dir.name}-platform.json"
     facts.write_text(json.dumps(platform_facts(annotations)))
-    return ["--frames", str(clip_dir / "frames"), "--fps", repr(float(annotations["fps"])), "--platform", str(facts)]
+    source = ["--frames", str(clip_dir / "frames"), "--fps", repr(float(annotations["fps"])), "--platform", str(facts)]
+    return str(annotations.get("clip_id", clip_dir.name)), source
 
 
 def main(argv=None) -> int:
@@ -47,13 +49,13 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory(prefix="wavebench-bench-clips-") as tmp:
         for clip in args.clips:
             try:
-                source = clip_source(clip, Path(tmp))
+                clip_id, source = clip_source(clip, Path(tmp))
             except ClipError as exc:
                 print(f"bench_cpp_clips: {exc}", file=sys.stderr)
                 return 2
             medians = interleaved_medians(binary, source, presets, args.repeats, reference=False)
             first = presets[0][0]
-            print(f"\n{clip.name} ({clip}): median of {args.repeats} interleaved runs")
+            print(f"\n{clip_id} ({clip}): median of {args.repeats} interleaved runs")
             print(f"  {'preset':<12}{'ms/frame':>9}{'/ ' + first:>14}")
             for name, _ in presets:
                 print(f"  {name:<12}{medians[name]:>9.3f}{medians[name] / medians[first]:>14.2f}")
