@@ -23,6 +23,7 @@ from clipformat.names import SAFE_NAME
 # state them, from the rendered clip's scene.resolved.yaml (sweep axes; n/a on real footage).
 CONDITION_KEYS = ("altitude_m", "light", "sun_elevation_deg", "wind_strength", "shake", "distractors",
                   "gimbal_shake_deg", "ground")
+SCENE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser when built in: read per clip
 SCENE_CONDITIONS = {"gimbal_shake_deg": ("shake", "gimbal_deg"), "ground": ("world", "ground", "kind")}
 # Numeric conditions the sweeps vary: the page plots DR against each that takes two values or more.
 SWEPT_CONDITIONS = {"altitude_m": "altitude (m)", "sun_elevation_deg": "sun elevation (degrees)",
@@ -144,7 +145,7 @@ def clip_conditions(ann: dict, clip_dir: Path) -> dict:
     scene = {}
     if scene_path.is_file() and any(conditions[k] is None for k in SCENE_CONDITIONS):
         try:
-            scene = yaml.safe_load(scene_path.read_text()) or {}
+            scene = yaml.load(scene_path.read_text(), Loader=SCENE_LOADER) or {}
         except (OSError, yaml.YAMLError) as exc:
             raise ClipError(f"{scene_path}: cannot read: {exc}") from None
     for key, path in SCENE_CONDITIONS.items():

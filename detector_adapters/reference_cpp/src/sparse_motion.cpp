@@ -6,7 +6,8 @@
 namespace refdet {
 namespace {
 
-constexpr int kSubpixel = 32;  // sample points rounded to 1/32 px (OpenCV's INTER_BITS = 5)
+constexpr int kSubpixelBits = 5;  // sample points rounded to 1/32 px (OpenCV's INTER_BITS)
+constexpr int kSubpixel = 1 << kSubpixelBits;
 constexpr uint32_t kLastStamp = 255;  // stamps are 8 bits (1-255; 0: never computed), then the caches restart
 
 // OpenCV's BORDER_REFLECT_101 index into [0, n): -1 -> 1, n -> n - 2.
@@ -47,7 +48,7 @@ int SparseMotion::raw_diff(const Diff& d, int x, int y) const {
     // Outside [-1, size] frame pixels there is no data; inside, the rounding cannot overflow.
     if (!(fx >= -kSubpixel && fy >= -kSubpixel && fx <= kSubpixel * d.cur.cols && fy <= kSubpixel * d.cur.rows)) return 0;
     const int sx = cvRound(fx), sy = cvRound(fy);
-    const int x0 = sx >> 5, y0 = sy >> 5;  // floor division by kSubpixel
+    const int x0 = sx >> kSubpixelBits, y0 = sy >> kSubpixelBits;  // floor division by kSubpixel
     if (x0 < 0 || y0 < 0 || x0 >= d.cur.cols - 1 || y0 >= d.cur.rows - 1) return 0;  // no data
     const int ax = sx & (kSubpixel - 1), ay = sy & (kSubpixel - 1);
     const uint8_t* r0 = d.cur.ptr<uint8_t>(y0) + x0;
