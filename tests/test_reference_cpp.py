@@ -14,6 +14,7 @@ import subprocess
 from pathlib import Path
 
 import cv2
+import numpy as np
 import pytest
 
 from detector_adapters.reference_cpp.synthetic import ClipSpec, figure_box, write_frames
@@ -395,4 +396,27 @@ def test_clip_benchmark_times_presets_side_by_side_on_a_clip_folder(binary, tmp_
             if line.strip().startswith(("wavebench ", "paper "))}
     assert float(rows["wavebench"][0]) > 0 and float(rows["wavebench"][1]) == 1.0 and float(rows["paper"][0]) > 0
     assert bench_cpp_clips.main([str(tmp_path / "missing")]) == 2
+    assert "missing" in capsys.readouterr().err
+
+
+def test_feature_load_counts_the_corners_each_preset_keeps_and_times_its_features_stage(binary, clips, tmp_path, capsys):
+    from benchmark import feature_load
+    from handmade_clips import Figure, write_clip
+
+    kth_video = tmp_path / "kth.avi"
+    writer = cv2.VideoWriter(str(kth_video), cv2.VideoWriter_fourcc(*"MJPG"), FPS, (160, 120))
+    for path in sorted(clips["wave"].glob("*.png"))[:20]:
+        writer.write(cv2.resize(cv2.imread(str(path)), (160, 120)))
+    writer.release()
+    clip = write_clip(tmp_path, "wave", [Figure(1, "wave_both", 80, 90)], num_frames=20, fps=15.0)
+    assert feature_load.main(["--kth", str(kth_video), str(clip), "--repeats", "1"]) == 0
+    rows = {line.split()[0]: line.split()[1:] for line in capsys.readouterr().out.splitlines()
+            if line.startswith(("kth.avi ", "wave "))}
+    grey = [cv2.imread(str(p), cv2.IMREAD_GRAYSCALE) for p in sorted((clip / "frames").glob("*.png"))]
+    fast = cv2.FastFeatureDetector_create(30)
+    expected = np.median([min(500, len(fast.detect(g))) for g in grey])
+    preset, size, corners, ms, ratio = rows["wave"]
+    assert (preset, size, corners) == ("paper", f"{grey[0].shape[1]}x{grey[0].shape[0]}", f"{expected:.0f}")
+    assert rows["kth.avi"][0] == "kth" and float(rows["kth.avi"][4]) == 1.0 and float(ms) > 0
+    assert feature_load.main(["--kth", str(kth_video), str(tmp_path / "missing")]) == 2
     assert "missing" in capsys.readouterr().err
