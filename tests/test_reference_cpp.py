@@ -420,3 +420,28 @@ def test_feature_load_counts_the_corners_each_preset_keeps_and_times_its_feature
     assert rows["kth.avi"][0] == "kth" and float(rows["kth.avi"][4]) == 1.0 and float(ms) > 0
     assert feature_load.main(["--kth", str(kth_video), str(tmp_path / "missing")]) == 2
     assert "missing" in capsys.readouterr().err
+
+
+def test_ego_motion_check_holds_the_estimate_against_the_true_homographies(binary, tmp_path, capsys):
+    from benchmark import ego_motion_check
+    from handmade_clips import write_clip
+
+    clip = write_clip(tmp_path, "pan", [], num_frames=180, fps=15.0, pan=1)
+    annotations = json.loads((clip / "annotations.json").read_text())
+    window = int(ego_motion_check.WINDOW_SECONDS * 15)
+    # the blurred-noise ground gives FAST-30 about 10 corners at 160x120: the adaptive `wavebench` threshold tracks it
+    estimated = ego_motion_check.estimates(binary, ["--frames", str(clip / "frames"), "--fps", "15"], "wavebench")
+    result = ego_motion_check.compare(estimated, annotations)
+    assert len(result["frame_errors"]) == 179 and np.median(result["frame_errors"]) < 0.3
+    assert len(result["drifts"]) == 180 - window and np.median(result["drifts"]) < 5
+    # an estimate 0.5 px short of the truth every frame drifts 0.5 px per chained frame
+    short = {i: T @ np.array([[1, 0, -0.5], [0, 1, 0], [0, 0, 1.0]]) for i, T in estimated.items()}
+    drifts = ego_motion_check.compare(short, annotations)["drifts"]
+    assert abs(np.median(drifts) - np.median(result["drifts"]) - 0.5 * (window - 1)) < 1.0
+    missing = dict(estimated)
+    del missing[100]  # in the windows ending at frames 100 .. 100 + window - 2
+    assert ego_motion_check.compare(missing, annotations)["broken_windows"] == window - 1
+    assert ego_motion_check.main([str(clip), "--presets", "wavebench"]) == 0
+    row = [line.split() for line in capsys.readouterr().out.splitlines() if line.strip().startswith("wavebench")][0]
+    assert row[1:2] == ["179"] and row[-2:] == [f"0/{180 - window}", "0"]
+    assert ego_motion_check.main([str(tmp_path / "missing")]) == 2

@@ -53,6 +53,12 @@ std::string track_json(const TrackReport& t) {
     return s + "}";
 }
 
+std::string matrix_json(const cv::Matx33d& m) {
+    std::string s = "[";
+    for (int i = 0; i < 9; ++i) s += (i ? ", " : "") + number(m.val[i], "%.9g");
+    return s + "]";
+}
+
 std::string timings_json(const StageTimes& t) {
     return "{\"preprocess\": " + number(t.preprocess, "%.3f") + ", \"features\": " + number(t.features, "%.3f") +
            ", \"homography\": " + number(t.homography, "%.3f") + ", \"motion_image\": " +
@@ -68,6 +74,7 @@ std::string format_frame_line(int frame, const FrameResult& result, bool with_ti
     for (size_t i = 0; i < result.tracks.size(); ++i) s += (i ? ", " : "") + track_json(result.tracks[i]);
     s += "]";
     if (!result.skipped.empty()) s += ", \"skipped\": " + quoted(result.skipped);
+    if (result.t_to_prev) s += ", \"t_to_prev\": " + matrix_json(*result.t_to_prev);
     if (with_timings) s += ", \"timings_ms\": " + timings_json(result.times);
     return s + "}";
 }

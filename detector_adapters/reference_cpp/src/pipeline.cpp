@@ -103,6 +103,7 @@ FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
         return out;
     }
     ring_.push(motion->t_to_prev);
+    if (params_.report_homography) out.t_to_prev = motion->t_to_prev;
 
     motion_image_.update(grey, prev_grey, motion->t_to_prev);
     out.times.motion_image = clock.lap();

@@ -32,6 +32,7 @@ struct StageTimes {
 struct FrameResult {
     std::vector<TrackReport> tracks;  // ascending id
     std::string skipped;              // non-empty: the frame was not processed, and why
+    std::optional<cv::Matx33d> t_to_prev;  // report_homography: T_t^{t-1}, this frame -> previous
     StageTimes times;
 };
 
