@@ -2,12 +2,15 @@
 # The drone flies 10 m legs A <-> B at a fixed altitude and heading (1.25 m/s, 1.5 s hovers
 # at the waypoints), camera looking north at the workspace with the vegetation in view at
 # the top of the image (paper Sec. IV-B: "the vegetation be visible at all times"). Both
-# locations were open grass fields with trees and bushes at one side; the workspace's corners
-# are marked with survey discs, and the subject stays at least 4 m from every distractor.
+# locations were open grass fields with trees and bushes at one side; the workspace's edge is
+# marked with survey discs, and the subject stays at least 4 m from every distractor.
 # Geometry: at -55 deg pitch the view (44.7 deg tall) reaches the ground from ~2.2 m to ~15.6 m
 # ahead of the drone at 10 m, so the walkers' lane 2.5 m north of the flight line is at the
 # bottom and the bushes 12 m north at the top, in view at every altitude of Table IV (at -60
-# deg no vegetation was in view at 10 m). The discs mark the workspace's corners only.
+# deg no vegetation was in view at 10 m). 24 discs round the workspace's edge, as on the real
+# drone lawn (../shared/real/uav-lawn: ~25 discs, ~39 of its ~52 FAST-30 corners per frame): on
+# open lawn they are most of the static corners the ego-motion has (with 4, the homography
+# followed the walkers; docs/realism.md, "Static corners in the trial scenes").
 # Suites set the altitude, the duration and the actors (subject and distractors).
 seed: 202
 duration: 36.0
@@ -20,7 +23,7 @@ world:
   ground: {kind: mown_lawn, contrast: 1.4}
   trees: {count: 4, side: north, distance_m: 6.0, spread_m: 2.0}
   bushes: {count: 6, side: north, distance_m: 5.0, spread_m: 1.0}
-  markers: {count: 4, area_m: [-5.5, -3.0, 5.5, 3.5]}
+  markers: {count: 24, area_m: [-5.5, -3.0, 5.5, 3.5]}
   wind: {strength: 0.8}
 light: {preset: overcast, sun_elevation_deg: 72.0, sun_azimuth_deg: 180.0}
 shake: {level: low}
