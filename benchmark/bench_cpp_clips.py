@@ -26,14 +26,17 @@ from .clip_truth import ClipError, checked_annotations
 from .sandbox import platform_facts
 
 
-def clip_source(clip_dir: Path, scratch: Path) -> tuple[str, list[str]]:
-    """The clip's id, and the binary's input arguments for it (its platform facts written to
-    `scratch`)."""
-    annotations = checked_annotations(clip_dir)
+def detector_input(clip_dir: Path, annotations: dict, scratch: Path) -> list[str]:
+    """The binary's input arguments for a clip folder (its platform facts written to `scratch`)."""
     facts = scratch / f"{clip_dir.name}-platform.json"
     facts.write_text(json.dumps(platform_facts(annotations)))
-    source = ["--frames", str(clip_dir / "frames"), "--fps", repr(float(annotations["fps"])), "--platform", str(facts)]
-    return str(annotations.get("clip_id", clip_dir.name)), source
+    return ["--frames", str(clip_dir / "frames"), "--fps", repr(float(annotations["fps"])), "--platform", str(facts)]
+
+
+def clip_source(clip_dir: Path, scratch: Path) -> tuple[str, list[str]]:
+    """The clip's id, and the binary's input arguments for it."""
+    annotations = checked_annotations(clip_dir)
+    return str(annotations.get("clip_id", clip_dir.name)), detector_input(clip_dir, annotations, scratch)
 
 
 def main(argv=None) -> int:

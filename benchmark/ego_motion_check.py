@@ -26,7 +26,7 @@ import numpy as np
 
 from detector_adapters.reference_cpp_adapter import build
 
-from .bench_cpp_clips import clip_source
+from .bench_cpp_clips import detector_input
 from .clip_truth import ClipError, checked_annotations
 
 WINDOW_SECONDS = 4.0  # the detectors' window N = 4 x fps (paper Sec. III-D)
@@ -97,12 +97,12 @@ def main(argv=None) -> int:
     with tempfile.TemporaryDirectory(prefix="wavebench-ego-motion-") as tmp:
         for clip in args.clips:
             try:
-                clip_id, source = clip_source(clip, Path(tmp))
                 annotations = checked_annotations(clip)
+                source = detector_input(clip, annotations, Path(tmp))
             except ClipError as exc:
                 print(f"ego_motion_check: {exc}", file=sys.stderr)
                 return 2
-            print(f"\n{clip_id} ({clip})")
+            print(f"\n{annotations.get('clip_id', clip.name)} ({clip})")
             print(f"  {'preset':<12}{'frames':>7}{'err med':>9}{'err p90':>9}{'> 1 px':>8}"
                   f"{'drift med':>11}{'drift p90':>11}{'>= 30 px':>11}{'broken':>8}")
             for preset in filter(None, args.presets.split(",")):
