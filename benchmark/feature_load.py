@@ -11,7 +11,10 @@ runs the KTH source through the `kth` preset and every other source through `pap
 (`wavebench-refdet --threads 1 --clock cpu`, `--repeats` rounds interleaved) and prints per
 source the FAST-30 corners per frame the preset keeps (median over frames, capped at its
 `max_features`), the features stage's mean CPU ms per frame, and that time as a multiple of
-the KTH source's: the figure to hold against Table V's 25.9.
+the KTH source's: the figure to hold against Table V's 25.9. With them, the salient stage's
+clustering on the same runs (`--set report_clusters=true`): DBSCAN clusters per processed
+frame (median) and cluster boxes kept per frame (mean), to compare a render with real
+footage stage by stage.
 """
 from __future__ import annotations
 
@@ -73,13 +76,18 @@ def detector_source(source: Path, scratch: Path) -> tuple[str, list[str]]:
     return source.name, ["--video", str(source)]
 
 
-def features_ms(binary: Path, sources: dict, repeats: int) -> dict:
-    """Per source: median over interleaved rounds of the features stage's mean CPU ms/frame."""
-    means = {name: [] for name in sources}
+def timed_runs(binary: Path, sources: dict, repeats: int) -> tuple[dict, dict]:
+    """Per source: the median over interleaved rounds of the features stage's mean CPU
+    ms/frame, and (median clusters per frame, mean boxes kept per frame) of its runs (the
+    same every round: same frames, same detections)."""
+    means, clustering = {name: [] for name in sources}, {}
     for _ in range(repeats):
         for name, (argv, preset) in sources.items():
-            means[name].append(float(stage_times(run_detector(binary, argv, preset))["features"].mean()))
-    return {name: statistics.median(values) for name, values in means.items()}
+            records = run_detector(binary, argv, preset, ("--set", "report_clusters=true"))
+            means[name].append(float(stage_times(records)["features"].mean()))
+            clustering[name] = (float(np.median([r["clusters"] for r in records])),
+                                float(np.mean([r["boxes_kept"] for r in records])))
+    return {name: statistics.median(values) for name, values in means.items()}, clustering
 
 
 def main(argv=None) -> int:
@@ -99,15 +107,17 @@ def main(argv=None) -> int:
         except ClipError as exc:
             print(f"feature_load: {exc}", file=sys.stderr)
             return 2
-        medians = features_ms(binary, sources, args.repeats)
+        medians, clustering = timed_runs(binary, sources, args.repeats)
     reference = medians[str(args.kth)]
     print(f"median of {args.repeats} interleaved rounds; after: {load()}")
-    print(f"{'source':<40}{'preset':>8}{'size':>10}{'corners':>9}{'ms/frame':>10}{'/ KTH':>8}")
+    print(f"{'source':<40}{'preset':>8}{'size':>10}{'corners':>9}{'ms/frame':>10}{'/ KTH':>8}"
+          f"{'clusters':>10}{'kept/frame':>12}")
     for path, preset in runs:
         name = str(path)
         count, (w, h) = corners[name]
+        clusters, kept = clustering[name]
         print(f"{labelled[name][0][:40]:<40}{preset:>8}{f'{w}x{h}':>10}{count:>9.0f}{medians[name]:>10.3f}"
-              f"{medians[name] / reference:>8.1f}")
+              f"{medians[name] / reference:>8.1f}{clusters:>10.1f}{kept:>12.2f}")
     print(f"paper, Table V: UAV {TABLE_V_FEATURES_MS['UAV']} ms / KTH {TABLE_V_FEATURES_MS['KTH']} ms "
           f"= {TABLE_V_RATIO:.1f}")
     return 0

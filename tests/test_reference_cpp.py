@@ -415,9 +415,10 @@ def test_feature_load_counts_the_corners_each_preset_keeps_and_times_its_feature
     grey = [cv2.imread(str(p), cv2.IMREAD_GRAYSCALE) for p in sorted((clip / "frames").glob("*.png"))]
     fast = cv2.FastFeatureDetector_create(30)
     expected = np.median([min(500, len(fast.detect(g))) for g in grey])
-    preset, size, corners, ms, ratio = rows["wave"]
+    preset, size, corners, ms, ratio, clusters, kept = rows["wave"]
     assert (preset, size, corners) == ("paper", f"{grey[0].shape[1]}x{grey[0].shape[0]}", f"{expected:.0f}")
     assert rows["kth.avi"][0] == "kth" and float(rows["kth.avi"][4]) == 1.0 and float(ms) > 0
+    assert float(clusters) >= 0 and float(kept) >= 0
     assert feature_load.main(["--kth", str(kth_video), str(tmp_path / "missing")]) == 2
     assert "missing" in capsys.readouterr().err
 
@@ -445,3 +446,15 @@ def test_ego_motion_check_holds_the_estimate_against_the_true_homographies(binar
     row = [line.split() for line in capsys.readouterr().out.splitlines() if line.strip().startswith("wavebench")][0]
     assert row[1:2] == ["179"] and row[-2:] == [f"0/{180 - window}", "0"]
     assert ego_motion_check.main([str(tmp_path / "missing")]) == 2
+
+
+def test_report_clusters_counts_each_frames_clusters_and_the_boxes_kept_from_them(binary, clips):
+    def processed(name):
+        records = detect(binary, clips[name], *TUNED, "--set", "report_clusters=true")
+        return [r for r in records[1:] if "skipped" not in r]
+
+    wave, still = processed("wave"), processed("still")
+    assert wave and all(0 <= r["boxes_kept"] <= r["clusters"] for r in wave)
+    assert sum(r["boxes_kept"] > 0 for r in wave) >= 0.8 * len(wave)  # the waver's cluster
+    assert still and all(r["clusters"] == 0 for r in still)  # only moving features are clustered
+    assert not any("clusters" in r for r in detect(binary, clips["wave"], *TUNED))

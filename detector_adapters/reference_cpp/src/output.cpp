@@ -75,6 +75,8 @@ std::string format_frame_line(int frame, const FrameResult& result, bool with_ti
     s += "]";
     if (!result.skipped.empty()) s += ", \"skipped\": " + quoted(result.skipped);
     if (result.t_to_prev) s += ", \"t_to_prev\": " + matrix_json(*result.t_to_prev);
+    if (result.clusters) s += ", \"clusters\": " + std::to_string(*result.clusters);
+    if (result.boxes_kept) s += ", \"boxes_kept\": " + std::to_string(*result.boxes_kept);
     if (with_timings) s += ", \"timings_ms\": " + timings_json(result.times);
     return s + "}";
 }

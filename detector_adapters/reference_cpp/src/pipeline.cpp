@@ -113,8 +113,13 @@ FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
         if (const auto depth = platform_.ground_depth_at_centre(index))
             eps_px = (*platform_.K)(0, 0) * params_.dbscan_eps_metres / *depth;
     }
+    int clusters = 0;
     const std::vector<Observation> observations =
-        salient_.detect(matches, *motion, motion_image_, grey.size(), eps_px);
+        salient_.detect(matches, *motion, motion_image_, grey.size(), eps_px, &clusters);
+    if (params_.report_clusters) {
+        out.clusters = clusters;
+        out.boxes_kept = static_cast<int>(observations.size());
+    }
     out.times.salient = clock.lap();
 
     // The tracks move by the time since they were last updated (skipped frames included).

@@ -33,6 +33,8 @@ struct FrameResult {
     std::vector<TrackReport> tracks;  // ascending id
     std::string skipped;              // non-empty: the frame was not processed, and why
     std::optional<cv::Matx33d> t_to_prev;  // report_homography: T_t^{t-1}, this frame -> previous
+    std::optional<int> clusters;           // report_clusters: DBSCAN clusters formed
+    std::optional<int> boxes_kept;         // report_clusters: cluster boxes that passed the box tests
     StageTimes times;
 };
 

@@ -173,10 +173,11 @@ std::optional<Observation> SalientDetector::observe(const Box& members, const Eg
 
 std::vector<Observation> SalientDetector::detect(const FeatureMatches& matches, const EgoMotion& motion,
                                                  const MotionImage& d, cv::Size frame,
-                                                 std::optional<double> eps_px) const {
+                                                 std::optional<double> eps_px, int* clusters_found) const {
     const std::vector<cv::Point2f> points = candidates(matches, motion, d);
     const std::vector<int> label = cluster(points, frame, eps_px);
     const int clusters = label.empty() ? 0 : *std::max_element(label.begin(), label.end()) + 1;
+    if (clusters_found) *clusters_found = clusters;
 
     std::vector<Box> boxes(clusters, Box{1e300, 1e300, -1e300, -1e300});
     std::vector<int> members(clusters, 0);

@@ -54,9 +54,11 @@ public:
     SalientDetector(const Params& params, bool brute_force);
     // eps_px: DBSCAN on pixel coordinates, L2, this eps, no rescaling (dbscan_eps_metres with
     // platform facts); nullopt: the configured normalisation, metric and eps.
+    // clusters_found (when given): how many DBSCAN clusters the frame's points formed.
     std::vector<Observation> detect(const FeatureMatches& matches, const EgoMotion& motion,
                                     const MotionImage& d, cv::Size frame,
-                                    std::optional<double> eps_px = std::nullopt) const;
+                                    std::optional<double> eps_px = std::nullopt,
+                                    int* clusters_found = nullptr) const;
 
     // The observation for a cluster whose kept members span `members` (frame t pixels):
     // the size and D_avg tests on that box, then the inflation; empty when rejected.
