@@ -27,7 +27,7 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from detector_adapters.reference_cpp.bench import corner_budget, load, run_detector, stage_times
+from detector_adapters.reference_cpp.bench import corner_budget, load, preset_config, run_detector, stage_times
 from detector_adapters.reference_cpp_adapter import build
 
 from .bench_cpp_clips import clip_source
@@ -35,7 +35,6 @@ from .clip_truth import ClipError
 
 TABLE_V_FEATURES_MS = {"KTH": 0.529, "UAV": 13.69}  # paper, Table V, ms per frame
 TABLE_V_RATIO = TABLE_V_FEATURES_MS["UAV"] / TABLE_V_FEATURES_MS["KTH"]
-FAST_THRESHOLD = 30  # the paper's and the library's fixed FAST threshold (both presets)
 
 
 def grey_frames(source: Path):
@@ -54,8 +53,9 @@ def grey_frames(source: Path):
 
 
 def kept_corners(binary: Path, source: Path, preset: str) -> tuple[float, tuple[int, int]]:
-    """Median FAST-30 corners per frame, at most the preset's budget, and the frame size (w, h)."""
-    fast = cv2.FastFeatureDetector_create(FAST_THRESHOLD)
+    """Median corners per frame at the preset's FAST threshold (30 in `kth` and `paper`), at most
+    its budget, and the frame size (w, h)."""
+    fast = cv2.FastFeatureDetector_create(int(preset_config(binary, preset)["fast_threshold"]))
     counts, size = [], None
     for grey in grey_frames(source):
         if grey is not None:

@@ -80,11 +80,16 @@ def print_stage_table(binary: Path, frames: Path, fps: float, preset: str, refer
         print(f"  {stage:<14}{w.mean():>10.3f}{np.percentile(w, 95):>10.3f}{c.mean():>10.3f}{np.percentile(c, 95):>10.3f}")
 
 
-def corner_budget(binary: Path, preset: str, extra, size: tuple[int, int]) -> int:
-    """Corners the preset keeps per frame of this size (feature_tracker.cpp: corner_budget)."""
+def preset_config(binary: Path, preset: str, extra=()) -> dict[str, str]:
+    """The preset's parameters as the binary resolves them (`--dump-config`), as text."""
     dump = subprocess.run([str(binary), "--dump-config", "--preset", preset, *extra],
                           capture_output=True, text=True, check=True).stdout
-    config = dict(line.split(" = ", 1) for line in dump.splitlines() if " = " in line)
+    return dict(line.split(" = ", 1) for line in dump.splitlines() if " = " in line)
+
+
+def corner_budget(binary: Path, preset: str, extra, size: tuple[int, int]) -> int:
+    """Corners the preset keeps per frame of this size (feature_tracker.cpp: corner_budget)."""
+    config = preset_config(binary, preset, extra)
     most, per_kpx = int(config["max_features"]), float(config["max_features_per_kpx"])
     if per_kpx <= 0:
         return most
