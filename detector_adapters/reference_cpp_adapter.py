@@ -196,6 +196,13 @@ class ReferenceCppWavebenchDenseMotion(ReferenceCppWavebench):
                    "with OpenCV, its threshold from every pixel, as v8")
 
 
+class ReferenceCppWavebenchLmeds(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_lmeds"
+    settings = ("homography_method=lmeds", "fast_min_threshold=20")
+    description = ("wavebench, a lead for a more accurate ego-motion: the LMedS homography and a FAST floor "
+                   "of 20 (v9: RANSAC at 2 px, floor 5), as benchmark.ego_motion_check measured it")
+
+
 class ReferenceCppWavebenchNoMinFrames(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_no_min_frames"
     settings = ("signal_min_frames=0",)

@@ -7,10 +7,14 @@
 # Geometry: at -55 deg pitch the view (44.7 deg tall) reaches the ground from ~2.2 m to ~15.6 m
 # ahead of the drone at 10 m, so the walkers' lane 2.5 m north of the flight line is at the
 # bottom and the bushes 12 m north at the top, in view at every altitude of Table IV (at -60
-# deg no vegetation was in view at 10 m). 24 discs round the workspace's edge, as on the real
-# drone lawn (../shared/real/uav-lawn: ~25 discs, ~39 of its ~52 FAST-30 corners per frame): on
-# open lawn they are most of the static corners the ego-motion has (with 4, the homography
-# followed the walkers; docs/realism.md, "Static corners in the trial scenes").
+# deg no vegetation was in view at 10 m). 24 survey discs, as on the real drone lawn
+# (../shared/real/uav-lawn: ~25 discs, ~39 of its ~52 FAST-30 corners per frame): on open lawn
+# they are most of the static corners the ego-motion has (with 4, the homography followed the
+# walkers). They stand in two columns of 12 down the workspace's west and east edges, beside the
+# people rather than round them: a ring round the workspace chained every person into one DBSCAN
+# cluster with the discs (paper preset: 1 cluster and 0.12 kept boxes per frame on trial 2),
+# the columns give 2 and 0.92, the real lawn 2 and 0.82 (docs/realism.md, "Static corners in
+# the trial scenes").
 # Suites set the altitude, the duration and the actors (subject and distractors).
 seed: 202
 duration: 36.0
@@ -23,7 +27,15 @@ world:
   ground: {kind: mown_lawn, contrast: 1.4}
   trees: {count: 4, side: north, distance_m: 6.0, spread_m: 2.0}
   bushes: {count: 6, side: north, distance_m: 5.0, spread_m: 1.0}
-  markers: {count: 24, area_m: [-5.5, -3.0, 5.5, 3.5]}
+  markers:
+    area_m: [-5.5, -3.0, 5.5, 3.5]
+    items: [
+             {position: [-5.5, -3.0]}, {position: [-5.5, -2.409]}, {position: [-5.5, -1.818]}, {position: [-5.5, -1.227]},
+             {position: [-5.5, -0.636]}, {position: [-5.5, -0.045]}, {position: [-5.5, 0.545]}, {position: [-5.5, 1.136]},
+             {position: [-5.5, 1.727]}, {position: [-5.5, 2.318]}, {position: [-5.5, 2.909]}, {position: [-5.5, 3.5]},
+             {position: [5.5, -3.0]}, {position: [5.5, -2.409]}, {position: [5.5, -1.818]}, {position: [5.5, -1.227]},
+             {position: [5.5, -0.636]}, {position: [5.5, -0.045]}, {position: [5.5, 0.545]}, {position: [5.5, 1.136]},
+             {position: [5.5, 1.727]}, {position: [5.5, 2.318]}, {position: [5.5, 2.909]}, {position: [5.5, 3.5]}]
   wind: {strength: 0.8}
 light: {preset: late_afternoon}
 shake: {level: low}
