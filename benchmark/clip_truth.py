@@ -6,6 +6,7 @@ format. Camera centres are in the world frame, metres: `C = -R_wc^T t_wc`.
 from __future__ import annotations
 
 import math
+from collections import defaultdict
 from dataclasses import dataclass, field
 from functools import cached_property
 from pathlib import Path
@@ -19,15 +20,17 @@ from detector_adapters.signalling import SIGNAL_ACTION, is_signalling
 from clipformat.check import ClipFolderError, read_annotations, read_complete
 from clipformat.names import SAFE_NAME
 
-# A clip's conditions: from annotations.json's "conditions"; the last two, when it does not
-# state them, from the rendered clip's scene.resolved.yaml (sweep axes; n/a on real footage).
+# A clip's conditions: from annotations.json's "conditions"; gimbal_shake_deg and ground, when it
+# does not state them, from the rendered clip's scene.resolved.yaml (sweep axes; n/a on real
+# footage); distractor_people, when it does not state it, counted from its labelled people.
 CONDITION_KEYS = ("altitude_m", "light", "sun_elevation_deg", "wind_strength", "shake", "distractors",
-                  "gimbal_shake_deg", "ground")
+                  "gimbal_shake_deg", "ground", "distractor_people")
 SCENE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml's parser when built in: read per clip
 SCENE_CONDITIONS = {"gimbal_shake_deg": ("shake", "gimbal_deg"), "ground": ("world", "ground", "kind")}
 # Numeric conditions the sweeps vary: the page plots DR against each that takes two values or more.
 SWEPT_CONDITIONS = {"altitude_m": "altitude (m)", "sun_elevation_deg": "sun elevation (degrees)",
-                    "gimbal_shake_deg": "gimbal shake (rms degrees per axis)", "wind_strength": "wind strength"}
+                    "gimbal_shake_deg": "gimbal shake (rms degrees per axis)", "wind_strength": "wind strength",
+                    "distractor_people": "people who never wave both arms"}
 
 
 class ClipError(ValueError):
@@ -155,7 +158,21 @@ def clip_conditions(ann: dict, clip_dir: Path) -> dict:
         for part in path:
             value = value.get(part) if isinstance(value, dict) else None
         conditions[key] = value if isinstance(value, (int, float, str)) and not isinstance(value, bool) else None
+    if conditions["distractor_people"] is None:
+        conditions["distractor_people"] = distractor_people(ann)
     return conditions
+
+
+def distractor_people(ann: dict) -> int | None:
+    """How many labelled people never wave both arms in the clip (walkers, runners, standers,
+    confounders); None when no frame labels a person (a box-less real clip)."""
+    actions_by_id = defaultdict(set)
+    for frame in ann.get("frames") or []:
+        for person in frame.get("persons") or []:
+            actions_by_id[person.get("id")].add(person.get("action"))
+    if not actions_by_id:
+        return None
+    return sum(SIGNAL_ACTION not in actions for actions in actions_by_id.values())
 
 
 def truth_from_annotations(ann: dict, clip_dir: Path) -> ClipTruth:

@@ -47,9 +47,16 @@ def grid_distance(a: np.ndarray, b: np.ndarray, grid: np.ndarray) -> float:
     return float(np.median(np.linalg.norm(pa[:2] / pa[2] - pb[:2] / pb[2], axis=0)))
 
 
+def preset_argv(variant: str) -> list[str]:
+    """A preset, optionally with settings over it: "wavebench+homography_method=lmeds+..."."""
+    preset, *settings = variant.split("+")
+    return ["--preset", preset, *(arg for setting in settings for arg in ("--set", setting))]
+
+
 def estimates(binary: Path, source: list[str], preset: str) -> dict[int, np.ndarray]:
-    """Frame index -> the preset's T_t^{t-1}, for every processed frame but the first."""
-    argv = [str(binary), *source, "--preset", preset, "--set", "report_homography=true", "--no-timings"]
+    """Frame index -> the preset's T_t^{t-1}, for every processed frame but the first;
+    `preset` may carry settings (preset_argv)."""
+    argv = [str(binary), *source, *preset_argv(preset), "--set", "report_homography=true", "--no-timings"]
     done = subprocess.run(argv, capture_output=True, text=True, check=True)
     records = (json.loads(line) for line in done.stdout.splitlines())
     return {r["frame"]: np.array(r["t_to_prev"], float).reshape(3, 3) for r in records if "t_to_prev" in r}
@@ -89,7 +96,9 @@ def summary_line(preset: str, result: dict) -> str:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("clips", type=Path, nargs="+", help="rendered clip folders (frames/ and annotations.json)")
-    parser.add_argument("--presets", default="paper,wavebench", help="comma-separated presets (default paper,wavebench)")
+    parser.add_argument("--presets", default="paper,wavebench",
+                        help="comma-separated presets, each optionally with settings over it "
+                             "(wavebench+homography_method=lmeds); default paper,wavebench")
     args = parser.parse_args(argv)
     binary = build()
     print(f"frame error and {WINDOW_SECONDS:g} s window drift, px: median of the grid distances "

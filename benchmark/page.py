@@ -47,13 +47,16 @@ def _save(fig, path: Path) -> None:
 
 
 def numeric_values(board: dict, key: str) -> set:
+    """The numeric values of a condition at which some row has a DR (clips with a waver)."""
     values = set()
     for row in board["rows"]:
-        for value in row["breakdown"].get(key, {}):
+        for value, m in row["breakdown"].get(key, {}).items():
             try:
-                values.add(float(value))
+                number = float(value)
             except ValueError:
-                pass
+                continue
+            if m.get("dr") is not None:
+                values.add(number)
     return values
 
 
@@ -120,7 +123,7 @@ def plot_runtime(board: dict, path: Path) -> None:
 
 def plots_for(board: dict) -> list[tuple]:
     """(file, title, plot) for the page: DR against altitude always, against every other swept
-    condition that takes two values or more, then time to detection and runtime."""
+    condition that takes two values or more on clips with a waver, then time to detection and runtime."""
     plots = []
     for key, label in SWEPT_CONDITIONS.items():
         if key == "altitude_m" or len(numeric_values(board, key)) >= 2:

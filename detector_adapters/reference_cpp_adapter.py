@@ -203,6 +203,13 @@ class ReferenceCppWavebenchLmeds(ReferenceCppWavebench):
                    "of 20 (v9: RANSAC at 2 px, floor 5), as benchmark.ego_motion_check measured it")
 
 
+class ReferenceCppWavebenchAreaFairEgo(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_area_fair_ego"
+    settings = ("homography_grid_columns=20", "homography_per_cell=1", "homography_exclude_tracks=true")
+    description = ("wavebench, a lead for an ego-motion that movers do not pull: the homography fitted on one "
+                   "match per cell of a 20-column grid, the live tracks' boxes left out")
+
+
 class ReferenceCppWavebenchNoMinFrames(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_no_min_frames"
     settings = ("signal_min_frames=0",)

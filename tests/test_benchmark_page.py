@@ -174,3 +174,28 @@ def test_sweep_axes_are_conditions_with_their_own_plots(tmp_path):
     assert "plots/detection_vs_sun_elevation_deg.png" in page and "sun elevation (degrees)" in page
     assert "wind_strength = n/a" not in page and "sun_elevation_deg = 45" in page
     assert "## By sun_elevation_deg" in (out / "leaderboard.md").read_text()
+
+
+def test_distractor_people_are_counted_from_the_labels_and_plotted(tmp_path):
+    """The number of people who never wave both arms is a condition counted from a clip's labelled
+    people; a suite with wavers among 0, 1 and 2 walkers gets a DR plot against it, while a
+    walker-only clip adds a value with no DR and so no second point."""
+    clips = tmp_path / "walkers-suite"
+    clips.mkdir()
+    for count in (0, 1, 2):
+        walkers = [Figure(2 + i, "walk", 20, 40 + 30 * i, vx=1.0) for i in range(count)]
+        write_clip(clips, f"wave-walkers{count}", [Figure(1, "wave_both", 110, 90)] + walkers, num_frames=12)
+    assert wavebench(["run", "--clips", str(clips), "--results", str(tmp_path / "r"), "--adapters", "oracle"]) == 0
+    out = tmp_path / "r" / "walkers-suite"
+    oracle = json.loads((out / "leaderboard.json").read_text())["rows"][0]
+    assert {v: m["clips"] for v, m in oracle["breakdown"]["distractor_people"].items()} == {"0": 1, "1": 1, "2": 1}
+    assert "detection_vs_distractor_people.png" in {p.name for p in (out / "plots").iterdir()}
+
+    only_walkers = tmp_path / "kth-style"
+    only_walkers.mkdir()
+    write_clip(only_walkers, "wave", [Figure(1, "wave_both", 80, 90)], num_frames=12)
+    write_clip(only_walkers, "walk", [Figure(1, "walk", 20, 90, vx=1.0)], num_frames=12)
+    assert wavebench(["run", "--clips", str(only_walkers), "--results", str(tmp_path / "r2"), "--adapters", "oracle"]) == 0
+    board = json.loads((tmp_path / "r2" / "kth-style" / "leaderboard.json").read_text())
+    assert set(board["rows"][0]["breakdown"]["distractor_people"]) == {"0", "1"}
+    assert "detection_vs_distractor_people.png" not in {p.name for p in (tmp_path / "r2" / "kth-style" / "plots").iterdir()}

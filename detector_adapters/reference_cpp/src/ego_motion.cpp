@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <utility>
 #include <opencv2/calib3d.hpp>
 
 #include "geometry.hpp"
@@ -36,6 +38,39 @@ bool moves_corners_within(const cv::Matx33d& t, cv::Size frame, double max_shift
     return true;
 }
 
+// Per match: whether its frame t-1 point lies in any of the grown boxes.
+std::vector<bool> on_movers(const FeatureMatches& matches, const std::vector<Box>& movers, double margin) {
+    std::vector<Box> grown;
+    for (const Box& b : movers) {
+        const double dx = margin * b.width(), dy = margin * b.height();
+        grown.push_back({b.x0 - dx, b.y0 - dy, b.x1 + dx, b.y1 + dy});
+    }
+    std::vector<bool> out(matches.prev.size(), false);
+    for (std::size_t i = 0; i < matches.prev.size(); ++i) {
+        const cv::Point2f& p = matches.prev[i];
+        out[i] = std::any_of(grown.begin(), grown.end(),
+                             [&p](const Box& b) { return p.x >= b.x0 && p.x <= b.x1 && p.y >= b.y0 && p.y <= b.y1; });
+    }
+    return out;
+}
+
+// Per match: false for the first `per_cell` matches (in their order) whose frame t-1 point
+// falls in each `cell` x `cell` square, true for the rest.
+std::vector<bool> beyond_cell_quota(const FeatureMatches& matches, double cell, int per_cell, const std::vector<bool>& skip) {
+    std::map<std::pair<int, int>, int> taken;
+    std::vector<bool> out(matches.prev.size(), true);
+    for (std::size_t i = 0; i < matches.prev.size(); ++i) {
+        if (!skip.empty() && skip[i]) continue;
+        const cv::Point2f& p = matches.prev[i];
+        int& count = taken[{static_cast<int>(std::floor(p.x / cell)), static_cast<int>(std::floor(p.y / cell))}];
+        if (count < per_cell) {
+            ++count;
+            out[i] = false;
+        }
+    }
+    return out;
+}
+
 }  // namespace
 
 EgoMotionEstimator::EgoMotionEstimator(const Params& params)
@@ -49,7 +84,7 @@ EgoMotionEstimator::EgoMotionEstimator(const Params& params)
 }
 
 std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matches, cv::Size frame,
-                                                      std::string& failure) const {
+                                                      std::string& failure, const std::vector<Box>& movers) const {
     const int n = static_cast<int>(matches.cur.size());
     if (n <= params_.min_matches) {
         failure = "motion estimation failed: " + std::to_string(n) + " feature matches, not more than min_matches " +
@@ -61,8 +96,25 @@ std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matc
         out.inlier.assign(n, 1);
         return out;
     }
+    std::vector<bool> excluded;
+    FeatureMatches fitted;
+    if (params_.homography_exclude_tracks && !movers.empty())
+        excluded = on_movers(matches, movers, params_.homography_exclude_margin);
+    if (params_.homography_grid_columns > 0) {
+        const double cell = std::max(1.0, static_cast<double>(frame.width) / params_.homography_grid_columns);
+        excluded = beyond_cell_quota(matches, cell, params_.homography_per_cell, excluded);
+    }
+    if (!excluded.empty()) {
+        for (int i = 0; i < n; ++i) {
+            if (excluded[i]) continue;
+            fitted.cur.push_back(matches.cur[i]);
+            fitted.prev.push_back(matches.prev[i]);
+        }
+        if (static_cast<int>(fitted.cur.size()) <= params_.min_matches) excluded.clear();
+    }
+    const FeatureMatches& fit = excluded.empty() ? matches : fitted;
     cv::Mat mask;
-    const cv::Mat h = cv::findHomography(matches.cur, matches.prev, method_, ransac_px_, mask,
+    const cv::Mat h = cv::findHomography(fit.cur, fit.prev, method_, ransac_px_, mask,
                                          params_.homography_max_iters, params_.homography_confidence);
     if (h.empty()) {
         failure = "motion estimation failed: no homography from " + std::to_string(n) + " matches";
@@ -73,7 +125,20 @@ std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matc
         failure = "motion estimation failed: degenerate homography";
         return std::nullopt;
     }
-    out.inlier.assign(mask.ptr<unsigned char>(), mask.ptr<unsigned char>() + n);
+    if (excluded.empty()) {
+        out.inlier.assign(mask.ptr<unsigned char>(), mask.ptr<unsigned char>() + n);
+    } else {
+        out.inlier.assign(n, 0);
+        int next_fitted = 0;
+        for (int i = 0; i < n; ++i) {
+            if (!excluded[i]) {
+                out.inlier[i] = mask.at<unsigned char>(next_fitted++);
+            } else {
+                const cv::Point2d moved = apply_homography(out.t_to_prev, cv::Point2d(matches.cur[i]));
+                out.inlier[i] = cv::norm(moved - cv::Point2d(matches.prev[i])) <= ransac_px_ ? 1 : 0;
+            }
+        }
+    }
     if (!enough_inliers(out.inlier, params_.homography_min_inliers, failure) ||
         !moves_corners_within(out.t_to_prev, frame, params_.homography_max_shift, failure))
         return std::nullopt;

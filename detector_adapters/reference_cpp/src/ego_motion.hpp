@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include "feature_tracker.hpp"
+#include "geometry.hpp"
 #include "params.hpp"
 
 namespace refdet {
@@ -26,8 +27,11 @@ public:
     // Empty with `failure` set when the matches do not exceed min_matches, when there is no
     // homography or a degenerate one (not invertible), and, when those tests are on, when
     // fewer than homography_min_inliers survive the pruning or a corner of the `frame`
-    // moves by more than homography_max_shift of its diagonal.
-    std::optional<EgoMotion> estimate(const FeatureMatches& matches, cv::Size frame, std::string& failure) const;
+    // moves by more than homography_max_shift of its diagonal. With homography_exclude_tracks,
+    // matches whose frame t-1 point lies in one of `movers` (frame t-1 pixels, grown by
+    // homography_exclude_margin) are not fitted, unless too few matches would remain.
+    std::optional<EgoMotion> estimate(const FeatureMatches& matches, cv::Size frame, std::string& failure,
+                                      const std::vector<Box>& movers = {}) const;
 
 private:
     const Params& params_;

@@ -91,7 +91,10 @@ FrameResult Pipeline::process(const cv::Mat& bgr, int index) {
     }
 
     std::string failure;
-    const std::optional<EgoMotion> motion = ego_motion_.estimate(matches, grey.size(), failure);
+    std::vector<Box> movers;  // frame t-1 pixels: the tracks' boxes after the last update
+    if (params_.homography_exclude_tracks)
+        for (const auto& track : tracks_.tracks()) movers.push_back(track.last_box);
+    const std::optional<EgoMotion> motion = ego_motion_.estimate(matches, grey.size(), failure, movers);
     out.times.homography = clock.lap();
     if (!motion) {
         // The rest of the pipeline does not run for this frame. Without a reset, the next

@@ -894,6 +894,51 @@ void test_homography_ransac() {
     check(throws_config_error([&p] { EgoMotionEstimator{p}; }), "EgoMotionEstimator refuses homography_method msac");
 }
 
+// homography_grid_columns and homography_exclude_tracks (ours): 60 ground matches spread over
+// the frame follow T; a mover's 150 matches in one 60 x 60 px patch follow T and a 4 px step.
+// Plain RANSAC fits the mover; an area-fair sample (one match per 32 px cell) or leaving the
+// mover's track box out fits the ground, and calls the mover's matches outliers.
+void test_homography_movers() {
+    const cv::Matx33d a(1.01, 0.02, 3, -0.01, 0.99, -2, 1e-5, 2e-5, 1);  // T_t^{t-1}
+    cv::RNG rng(11);
+    FeatureMatches m;
+    const auto add = [&m, &a, &rng](double x0, double x1, double y0, double y1, cv::Point2d step) {
+        const cv::Point2d cur(rng.uniform(x0, x1), rng.uniform(y0, y1));
+        m.cur.emplace_back(cur);
+        m.prev.emplace_back(apply_homography(a, cur) + step + cv::Point2d(rng.gaussian(0.1), rng.gaussian(0.1)));
+    };
+    for (int i = 0; i < 150; ++i) add(300, 360, 200, 260, {4, 0});  // the mover's corners first: the strongest
+    for (int i = 0; i < 60; ++i) add(0, 640, 0, 480, {0, 0});
+    const Box mover_box{300, 200, 360, 260};  // frame t-1 pixels, as a track's last box
+    const auto mover_inliers = [](const EgoMotion& e) {
+        return static_cast<int>(std::count(e.inlier.begin(), e.inlier.begin() + 150, 1));
+    };
+    Params plain;
+    plain.homography_method = "ransac";
+    plain.homography_ransac_px = 2;
+    std::string failure;
+    const auto fitted_all = EgoMotionEstimator(plain).estimate(m, cv::Size(640, 480), failure, {mover_box});
+    check(fitted_all && worst_mapping_error(fitted_all->t_to_prev, a) > 3, "movers: plain RANSAC follows the mover");
+
+    Params grid = plain;
+    grid.homography_grid_columns = 20;
+    const auto by_area = EgoMotionEstimator(grid).estimate(m, cv::Size(640, 480), failure);
+    check(by_area && worst_mapping_error(by_area->t_to_prev, a) < 0.5,
+          "movers: one match per cell fits the ground (" + std::to_string(worst_mapping_error(by_area->t_to_prev, a)) + " px)");
+    check(by_area && mover_inliers(*by_area) == 0 && count_inliers(*by_area) == 60,
+          "movers: the cells' left-out matches are judged by their reprojection error");
+
+    Params exclude = plain;
+    exclude.homography_exclude_tracks = true;
+    const auto without_mover = EgoMotionEstimator(exclude).estimate(m, cv::Size(640, 480), failure, {mover_box});
+    check(without_mover && worst_mapping_error(without_mover->t_to_prev, a) < 0.5 && mover_inliers(*without_mover) == 0,
+          "movers: leaving the track's box out fits the ground");
+    const Box everything{-10, -10, 650, 490};
+    const auto fallback = EgoMotionEstimator(exclude).estimate(m, cv::Size(640, 480), failure, {everything});
+    check(fallback && cv::norm(cv::Mat(fallback->t_to_prev), cv::Mat(fitted_all->t_to_prev), cv::NORM_INF) == 0,
+          "movers: a box over every match leaves too few, so all are fitted");
+}
+
 // motion_max_width (ours, for speed): D from frames reduced by a power of two, read in frame
 // pixels. A bright block moving on a dark frame reads the same mean at 640 px through a
 // 320 px D as at full resolution; a frame no wider than the limit is left as it is.
@@ -1036,6 +1081,7 @@ int main() {
     test_significance();
     test_homography_chain();
     test_homography_ransac();
+    test_homography_movers();
     test_motion_reduced();
     test_config_errors();
     test_rescaled_eps();
