@@ -71,7 +71,48 @@ std::vector<bool> beyond_cell_quota(const FeatureMatches& matches, double cell, 
     return out;
 }
 
+FeatureMatches without(const FeatureMatches& matches, const std::vector<bool>& left_out) {
+    FeatureMatches kept;
+    for (std::size_t i = 0; i < matches.cur.size(); ++i) {
+        if (left_out[i]) continue;
+        kept.cur.push_back(matches.cur[i]);
+        kept.prev.push_back(matches.prev[i]);
+    }
+    return kept;
+}
+
+// Per match: the fit's inlier flag for the fitted ones (`mask`, in their order), and for
+// those left out whether t_to_prev maps them within `max_px` of where LK found them.
+std::vector<unsigned char> inliers_of_all(const FeatureMatches& matches, const std::vector<bool>& left_out,
+                                          const cv::Mat& mask, const cv::Matx33d& t_to_prev, double max_px) {
+    std::vector<unsigned char> inlier(matches.cur.size(), 0);
+    int next_fitted = 0;
+    for (std::size_t i = 0; i < matches.cur.size(); ++i) {
+        if (!left_out[i]) {
+            inlier[i] = mask.at<unsigned char>(next_fitted++);
+        } else {
+            const cv::Point2d moved = apply_homography(t_to_prev, cv::Point2d(matches.cur[i]));
+            inlier[i] = cv::norm(moved - cv::Point2d(matches.prev[i])) <= max_px ? 1 : 0;
+        }
+    }
+    return inlier;
+}
+
 }  // namespace
+
+std::vector<bool> EgoMotionEstimator::left_out_of_fit(const FeatureMatches& matches, cv::Size frame,
+                                                      const std::vector<Box>& movers) const {
+    std::vector<bool> left_out;
+    if (params_.homography_exclude_tracks && !movers.empty())
+        left_out = on_movers(matches, movers, params_.homography_exclude_margin);
+    if (params_.homography_grid_columns > 0) {
+        const double cell = std::max(1.0, static_cast<double>(frame.width) / params_.homography_grid_columns);
+        left_out = beyond_cell_quota(matches, cell, params_.homography_per_cell, left_out);
+    }
+    const auto kept = std::count(left_out.begin(), left_out.end(), false);
+    if (!left_out.empty() && kept <= params_.min_matches) left_out.clear();
+    return left_out;
+}
 
 EgoMotionEstimator::EgoMotionEstimator(const Params& params)
     : params_(params), method_(cv::LMEDS), ransac_px_(3.0) {
@@ -96,23 +137,9 @@ std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matc
         out.inlier.assign(n, 1);
         return out;
     }
-    std::vector<bool> excluded;
-    FeatureMatches fitted;
-    if (params_.homography_exclude_tracks && !movers.empty())
-        excluded = on_movers(matches, movers, params_.homography_exclude_margin);
-    if (params_.homography_grid_columns > 0) {
-        const double cell = std::max(1.0, static_cast<double>(frame.width) / params_.homography_grid_columns);
-        excluded = beyond_cell_quota(matches, cell, params_.homography_per_cell, excluded);
-    }
-    if (!excluded.empty()) {
-        for (int i = 0; i < n; ++i) {
-            if (excluded[i]) continue;
-            fitted.cur.push_back(matches.cur[i]);
-            fitted.prev.push_back(matches.prev[i]);
-        }
-        if (static_cast<int>(fitted.cur.size()) <= params_.min_matches) excluded.clear();
-    }
-    const FeatureMatches& fit = excluded.empty() ? matches : fitted;
+    const std::vector<bool> left_out = left_out_of_fit(matches, frame, movers);
+    const FeatureMatches fitted = left_out.empty() ? FeatureMatches{} : without(matches, left_out);
+    const FeatureMatches& fit = left_out.empty() ? matches : fitted;
     cv::Mat mask;
     const cv::Mat h = cv::findHomography(fit.cur, fit.prev, method_, ransac_px_, mask,
                                          params_.homography_max_iters, params_.homography_confidence);
@@ -125,20 +152,8 @@ std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matc
         failure = "motion estimation failed: degenerate homography";
         return std::nullopt;
     }
-    if (excluded.empty()) {
-        out.inlier.assign(mask.ptr<unsigned char>(), mask.ptr<unsigned char>() + n);
-    } else {
-        out.inlier.assign(n, 0);
-        int next_fitted = 0;
-        for (int i = 0; i < n; ++i) {
-            if (!excluded[i]) {
-                out.inlier[i] = mask.at<unsigned char>(next_fitted++);
-            } else {
-                const cv::Point2d moved = apply_homography(out.t_to_prev, cv::Point2d(matches.cur[i]));
-                out.inlier[i] = cv::norm(moved - cv::Point2d(matches.prev[i])) <= ransac_px_ ? 1 : 0;
-            }
-        }
-    }
+    if (left_out.empty()) out.inlier.assign(mask.ptr<unsigned char>(), mask.ptr<unsigned char>() + n);
+    else out.inlier = inliers_of_all(matches, left_out, mask, out.t_to_prev, ransac_px_);
     if (!enough_inliers(out.inlier, params_.homography_min_inliers, failure) ||
         !moves_corners_within(out.t_to_prev, frame, params_.homography_max_shift, failure))
         return std::nullopt;

@@ -34,6 +34,10 @@ public:
                                       const std::vector<Box>& movers = {}) const;
 
 private:
+    // Per match, whether the fit leaves it out (homography_exclude_tracks,
+    // homography_grid_columns); empty when every match is fitted, also when too few would remain.
+    std::vector<bool> left_out_of_fit(const FeatureMatches& matches, cv::Size frame, const std::vector<Box>& movers) const;
+
     const Params& params_;
     int method_;              // cv::LMEDS or cv::RANSAC, from homography_method
     double ransac_px_;        // inlier threshold; LMedS takes its own from the median
