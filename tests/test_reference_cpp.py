@@ -442,6 +442,9 @@ def test_ego_motion_check_holds_the_estimate_against_the_true_homographies(binar
     missing = dict(estimated)
     del missing[100]  # in the windows ending at frames 100 .. 100 + window - 2
     assert ego_motion_check.compare(missing, annotations)["broken_windows"] == window - 1
+    # a preset may carry settings: with ego-motion off every estimate is the identity
+    frozen = ego_motion_check.estimates(binary, ["--frames", str(clip / "frames"), "--fps", "15"], "wavebench+ego_motion=false")
+    assert len(frozen) == 179 and all(np.array_equal(T, np.eye(3)) for T in frozen.values())
     assert ego_motion_check.main([str(clip), "--presets", "wavebench"]) == 0
     row = [line.split() for line in capsys.readouterr().out.splitlines() if line.strip().startswith("wavebench")][0]
     assert row[1:2] == ["179"] and row[-2:] == [f"0/{180 - window}", "0"]
