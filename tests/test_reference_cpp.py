@@ -267,6 +267,7 @@ def test_history_is_a_fixed_frame_count_when_set(binary, clips):
     (["--fps", "25", "--preset", "nope"], 2, "unknown preset 'nope' (known: " + ", ".join(sorted(PRESETS)) + ")"),
     (["--fps", "25", "--set", "dbscan_eps=wide"], 2, "--set:1: key 'dbscan_eps': expected a finite number"),
     (["--fps", "25", "--set", "kalman_model=jerk"], 2, "key 'kalman_model': must be one of acceleration, velocity"),
+    (["--fps", "25", "--set", "homography_per_cell=0"], 2, "key 'homography_per_cell': must be >= 1"),
 ])
 def test_bad_arguments_exit_non_zero_with_a_clear_message(binary, clips, args, exit_code, message):
     done = run(binary, "--frames", str(clips["still"]), *args, check=False)

@@ -143,6 +143,9 @@ void Params::validate(const string& where) const {
     require(lk_levels >= 0, where, "lk_levels", "must be >= 0");
     require(homography_min_inliers >= 0, where, "homography_min_inliers", "must be >= 0");
     require(homography_max_shift >= 0, where, "homography_max_shift", "must be >= 0 (0 = no test)");
+    require(homography_exclude_margin >= 0, where, "homography_exclude_margin", "must be >= 0");
+    require(homography_grid_columns >= 0, where, "homography_grid_columns", "must be >= 0 (0 = off)");
+    require(homography_per_cell >= 1, where, "homography_per_cell", "must be >= 1");
     require(motion_lowpass_frames >= 1, where, "motion_lowpass_frames", "must be >= 1");
     require(motion_blur_ksize >= 0, where, "motion_blur_ksize", "must be >= 0");
     require(motion_max_width >= 0, where, "motion_max_width", "must be >= 0 (0 = full resolution)");
