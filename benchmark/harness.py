@@ -41,6 +41,7 @@ CLIP_CHANGED = "clip_changed"
 class SuiteInfo:
     name: str
     hash: str
+    clip_ids: tuple[str, ...] = ()  # every clip of the suite (a run of a part scores fewer); () : unknown
 
 
 def hash_of_clips(clip_dirs: list[Path]) -> str:

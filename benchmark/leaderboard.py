@@ -159,8 +159,9 @@ def paired_comparisons(rows: list[dict], by_adapter: dict) -> dict:
             "comparisons": comparisons, "pairs_without_discordant_clips": ties}
 
 
-def build(results: list[dict], suite: str, suite_hash: str) -> dict:
-    """The leaderboard: one row per adapter, upper bounds first, then by detection rate."""
+def build(results: list[dict], suite: str, suite_hash: str, expected_clips: tuple[str, ...] = ()) -> dict:
+    """The leaderboard: one row per adapter, upper bounds first, then by detection rate.
+    `expected_clips`: the suite's clip ids; those without a result are listed as missing."""
     current = [r for r in results if r["suite_hash"] == suite_hash]
     stale = sorted({r["adapter"] for r in results if r["suite_hash"] != suite_hash} - {r["adapter"] for r in current})
     by_adapter = defaultdict(list)
@@ -183,8 +184,10 @@ def build(results: list[dict], suite: str, suite_hash: str) -> dict:
         })
     rows.sort(key=lambda row: (not row["upper_bound"], -(row["metrics"]["dr"] or 0.0),
                                row["metrics"]["no_signal_fdr"] or 0.0, row["adapter"]))
+    scored = {r["clip_id"] for r in current}
     return {"schema": LEADERBOARD_SCHEMA, "suite": suite, "suite_hash": suite_hash,
-            "clips": sorted({r["clip_id"] for r in current}), "stale_adapters": stale, "rows": rows,
+            "clips": sorted(scored), "missing_clips": [c for c in expected_clips if c not in scored],
+            "stale_adapters": stale, "rows": rows,
             "interval_methods": INTERVAL_METHODS, "periodicity_window_s": PERIODICITY_WINDOW_S,
             "paired": paired_comparisons(rows, by_adapter), "clip_table": clip_table(current)}
 
@@ -204,7 +207,10 @@ def display_name(row: dict) -> str:
 def stamp_line(board: dict) -> str:
     gen = sorted({v for row in board["rows"] for v in row["generator_version"]})
     blender = sorted({v for row in board["rows"] for v in row["blender_version"]})
-    return (f"suite `{board['suite']}`, hash `{board['suite_hash']}`, {len(board['clips'])} clips; "
+    missing = len(board.get("missing_clips", []))
+    count = (f"{len(board['clips'])} of {len(board['clips']) + missing} clips (partial)" if missing
+             else f"{len(board['clips'])} clips")
+    return (f"suite `{board['suite']}`, hash `{board['suite_hash']}`, {count}; "
             f"generator {', '.join(gen) or 'n/a'}; Blender {', '.join(blender) or 'n/a'}")
 
 
@@ -218,6 +224,11 @@ def reading_notes(board: dict) -> list[str]:
              f"recall: (matched boxes/boxes) over frames, TTD median: (n detected clips), FA/min: (false alarms "
              f"in minutes run); their interval is a {BOOTSTRAP_METHOD}, "
              f"given when at least {BOOTSTRAP_MIN_CLIPS} clips carry the quantity ('few clips' otherwise)."]
+    missing = board.get("missing_clips", [])
+    if missing:
+        notes.append(f"Partial: {len(board['clips'])} of {len(board['clips']) + len(missing)} clips scored so far "
+                     f"(the suite is scored in parts, `wavebench run --only`); not yet scored: {', '.join(missing)}. "
+                     f"Every rate here is over the scored clips only.")
     if len(board["clips"]) < SMALL_SUITE_CLIPS:
         notes.append(f"Only {len(board['clips'])} clips: the intervals are wide and these are not the paper's "
                      f"figures (the paper's Tables II-IV are over 22-100 clips per cell; docs/reproduction.md).")

@@ -59,12 +59,14 @@ def recorded_results(out_dir: Path, fresh: list[dict] | None = None) -> list[dic
 
 
 def publish(out_dir: Path, suite_name: str, suite_hash: str, truths: list[ClipTruth] | None = None,
-            max_previews: int = DEFAULT_MAX_PREVIEWS, fresh: list[dict] | None = None) -> tuple[dict, Path]:
+            max_previews: int = DEFAULT_MAX_PREVIEWS, fresh: list[dict] | None = None,
+            expected_clips: tuple[str, ...] = ()) -> tuple[dict, Path]:
     """Rebuild the leaderboard from every recorded per-clip result in `out_dir` (`fresh`: this
-    run's results, see recorded_results); previews when clips are given."""
+    run's results, see recorded_results); previews when clips are given. `expected_clips`: the
+    suite's clip ids, so that a board of a suite scored in parts names the clips it lacks."""
     out_dir = Path(out_dir)
     results = recorded_results(out_dir, fresh)
-    board = leaderboard.build(results, suite_name, suite_hash)
+    board = leaderboard.build(results, suite_name, suite_hash, expected_clips)
     if truths:
         _previews(out_dir, board, results, suite_hash, truths[:max_previews])
         page.copy_videos(out_dir, truths)  # videos/<clip>.mp4, linked from the per-clip table

@@ -23,6 +23,7 @@ the suite hash hashes the clips' ids and keys. Every error names file, line and 
 """
 from __future__ import annotations
 
+import fnmatch
 import importlib.metadata
 import itertools
 import json
@@ -101,6 +102,27 @@ def load_suite(name_or_path: str | Path, resolve: Resolver | None = None,
             clips.append(_resolve_clip(doc, clip, resolve, preset))
     return Suite(name=name, path=path, description=str(data.get("description", "")), preset=preset,
                  clips=clips, versions=versions or current_versions(), paper=data.get("paper") or {})
+
+
+def select_clips(suite: Suite, patterns: str) -> Suite:
+    """The part of `suite` that `patterns` names: comma-separated clip ids or shell patterns
+    ("trial-0*"), each of which must match a clip. Raises ValueError naming the pattern."""
+    tokens = [t.strip() for t in patterns.split(",") if t.strip()]
+    if not tokens:
+        raise ValueError("--only: give clip ids or patterns, comma-separated (e.g. trial-01,trial-1*)")
+    ids = [clip.id for clip in suite.clips]
+    chosen: set[str] = set()
+    for token in tokens:
+        matched = fnmatch.filter(ids, token)
+        if not matched:
+            raise ValueError(f"--only: '{token}' matches no clip of suite {suite.name} "
+                             f"(its clips: {_id_range(ids)})")
+        chosen.update(matched)
+    return suite.part(sorted(chosen))
+
+
+def _id_range(ids: list[str]) -> str:
+    return ", ".join(ids) if len(ids) <= 6 else f"{', '.join(ids[:3])}, ..., {ids[-1]} ({len(ids)} clips)"
 
 
 def _expand_entry(doc: SpecDocument, where: tuple, entry: Any, base: Path) -> list[dict]:

@@ -9,7 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -55,15 +55,27 @@ class Suite:
     versions: Versions
     paper: dict = field(default_factory=dict)  # the paper's numbers this suite mirrors
     kind: str = "synthetic"
+    whole: list[SuiteClip] | None = None  # when `clips` is a part (--only): every clip of the suite
 
     @property
     def hash(self) -> str:
-        """The suite hash with the suite's own preset."""
+        """The suite hash with the suite's own preset (a part has its whole suite's hash)."""
         return self.hash_for(None)
 
     def hash_for(self, preset: str | None) -> str:
         """The suite hash when rendered with `preset` (None: the suite's own)."""
-        return suite_hash(self.clips, preset if preset is not None else self.preset, self.versions)
+        return suite_hash(self.whole or self.clips, preset if preset is not None else self.preset, self.versions)
+
+    @property
+    def clip_ids(self) -> list[str]:
+        """The ids of every clip of the suite, a part's included, in suite order."""
+        return [clip.id for clip in self.whole or self.clips]
+
+    def part(self, clip_ids: list[str]) -> "Suite":
+        """The clips named, in suite order, under the whole suite's name and hash: results of the
+        parts of a suite scored in several sittings add up to one leaderboard."""
+        wanted = set(clip_ids)
+        return replace(self, clips=[c for c in self.clips if c.id in wanted], whole=self.whole or self.clips)
 
     def clip_keys(self, preset: str | None = None) -> list[str]:
         effective = preset if preset is not None else self.preset

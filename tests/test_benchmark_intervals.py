@@ -184,3 +184,32 @@ def test_compare_suites_needs_two_adapters(tmp_path):
     write_board(tmp_path / "real", {"a": ["miss"]})
     with pytest.raises(sim_real.CompareError, match="at least 2"):
         sim_real.compare(tmp_path / "syn", tmp_path / "real")
+
+
+def test_a_suite_scored_in_two_parts_adds_up_to_one_board(tmp_path, monkeypatch, capsys):
+    import cv2
+    import numpy as np
+
+    footage = tmp_path / "field"
+    footage.mkdir()
+    lines = ["format: wavebench-real/1", "name: field", "clips:"]
+    for name in ("wave-1", "wave-2", "walk-1"):
+        writer = cv2.VideoWriter(str(footage / f"{name}.avi"), cv2.VideoWriter_fourcc(*"MJPG"), 15.0, (64, 48))
+        for i in range(6):
+            writer.write(np.full((48, 64, 3), 20 * i, np.uint8))
+        writer.release()
+        lines.append(f"  - {{id: {name}, video: {name}.avi, action: {name.split('-')[0].replace('wave', 'wave_both')}}}")
+    (footage / "labels.yaml").write_text("\n".join(lines) + "\n")
+    monkeypatch.setenv("WAVEBENCH_CACHE", str(tmp_path / "cache"))
+    run = ["run", "--suite", str(footage), "--adapters", "null", "--results", str(tmp_path / "r")]
+    assert wavebench(run + ["--only", "wave-*"]) == 0
+    board = json.loads((tmp_path / "r" / "field" / "leaderboard.json").read_text())
+    assert board["clips"] == ["wave-1", "wave-2"] and board["missing_clips"] == ["walk-1"]
+    md = (tmp_path / "r" / "field" / "leaderboard.md").read_text()
+    assert "2 of 3 clips (partial)" in md and "not yet scored: walk-1" in md
+    assert wavebench(run + ["--only", "walk-1"]) == 0
+    whole = json.loads((tmp_path / "r" / "field" / "leaderboard.json").read_text())
+    assert whole["clips"] == ["walk-1", "wave-1", "wave-2"] and whole["missing_clips"] == []
+    assert whole["suite_hash"] == board["suite_hash"] and "partial" not in (tmp_path / "r" / "field" / "leaderboard.md").read_text()
+    assert wavebench(run + ["--only", "run-*"]) == 2
+    assert "--only: 'run-*' matches no clip of suite field (its clips: wave-1, wave-2, walk-1)" in capsys.readouterr().err

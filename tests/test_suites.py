@@ -164,3 +164,24 @@ def test_every_shipped_suite_loads_with_the_real_resolver():
         sizes[suite.name] = len(suite.clips)
         assert len(set(suite.clip_keys())) == len(suite.clips), f"{path}: two clips render the same thing"
     assert sizes["uav-trials"] == 22 and sizes["ci-smoke"] == 4 and sizes["kth-like-mini"] == 24
+
+
+def test_a_part_keeps_the_whole_suites_order_and_hash(scenes):
+    from suites.loader import select_clips
+    suite = load(write(scenes / "suites" / "s.yaml", SWEEP))
+    part = select_clips(suite, "alt20-*, single")
+    assert [c.id for c in part.clips] == ["single", "alt20-sun10", "alt20-sun60"]
+    assert part.hash == suite.hash and part.clip_ids == [c.id for c in suite.clips]
+    assert select_clips(part, "single").clip_ids == part.clip_ids
+    with pytest.raises(ValueError, match="'alt7-\\*' matches no clip of suite sweep-test"):
+        select_clips(suite, "single,alt7-*")
+
+
+def test_render_suite_lists_a_part_of_a_suite(capsys):
+    from benchmark.cli import main
+    assert main(["render-suite", "ci-smoke", "--only", "w*-hover-9m", "--list"]) == 0
+    lines = capsys.readouterr().out.strip().split("\n")
+    assert [line.split("\t")[0] for line in lines[:2]] == ["wave-hover-9m", "walk-hover-9m"]
+    assert lines[-1].startswith("suite ci-smoke: 2 of 4 clips, hash ")
+    assert main(["render-suite", "ci-smoke", "--only", "nothing-*", "--list"]) == 2
+    assert "--only: 'nothing-*' matches no clip of suite ci-smoke" in capsys.readouterr().err

@@ -22,7 +22,7 @@ def run(args) -> int:
     if not (out_dir / "clips").is_dir():
         print(f"wavebench leaderboard: {out_dir}: no scored clips; run `wavebench run` first", file=sys.stderr)
         return 2
-    board, page = publish(out_dir, suite.name, suite.hash)
+    board, page = publish(out_dir, suite.name, suite.hash, expected_clips=suite.clip_ids)
     if not board["rows"]:
         print(f"wavebench leaderboard: {out_dir}: no results for suite hash {suite.hash}", file=sys.stderr)
         return 2

@@ -43,6 +43,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--preset", default=None, help="render preset for every clip (default: the suite's)")
     parser.add_argument("--cache-dir", type=Path, default=None,
                         help="cache folder (default: the generator's cache dir); clips go to <cache>/clips")
+    parser.add_argument("--only", metavar="IDS",
+                        help="render only these clips: comma-separated ids or patterns such as 'trial-1*' (a suite "
+                             "too long for one sitting, in parts; `wavebench run --only` scores a part)")
     parser.add_argument("--list", action="store_true", help="list the suite's clips and keys; render nothing")
     parser.add_argument("--export", default="", help="comma-separated formats to export: coco, mot, ava")
     parser.add_argument("--export-dir", type=Path, default=None, help="where exports go (default out/<suite>)")
@@ -52,13 +55,20 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 def run(args: argparse.Namespace) -> int:
     from suites.cache import RenderError, cache_root, clips_dir, render_suite
     from clipformat.files import writable_folder
-    from suites.loader import load_suite
+    from suites.loader import load_suite, select_clips
 
     suite = load_suite(args.suite)
+    if args.only:
+        try:
+            suite = select_clips(suite, args.only)
+        except ValueError as exc:
+            print(f"wavebench render-suite: {exc}", file=sys.stderr)
+            return 2
     if args.list:
         for clip, key in zip(suite.clips, suite.clip_keys(args.preset)):
             print(f"{clip.id}\t{key}\t{clip.source}")
-        print(f"suite {suite.name}: {len(suite.clips)} clips, hash {suite.hash_for(args.preset)}")
+        count = f"{len(suite.clips)} of {len(suite.clip_ids)}" if suite.whole else f"{len(suite.clips)}"
+        print(f"suite {suite.name}: {count} clips, hash {suite.hash_for(args.preset)}")
         return 0
     formats = [f for f in args.export.split(",") if f]
     if formats:

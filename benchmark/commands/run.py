@@ -37,6 +37,10 @@ def add_source_arguments(parser: argparse.ArgumentParser, results_default: Path 
     parser.add_argument("--name", help="suite name for --clips (default: the folder's name)")
     parser.add_argument("--results", type=Path, default=results_default,
                         help=f"parent folder of <suite>/ (default: {results_default})")
+    parser.add_argument("--only", metavar="IDS",
+                        help="with --suite: only these clips (comma-separated ids or patterns such as 'trial-1*'), "
+                             "scored under the whole suite's hash, so that parts run in several sittings add up "
+                             "to one leaderboard (it says which clips are still missing)")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -70,11 +74,17 @@ def resolve_source(args, render: bool = True) -> tuple[list[Path], SuiteInfo]:
     import suites.loader as suites
     from suites.cache import ensure_rendered
     suite = suites.load_suite(args.suite)
+    info = SuiteInfo(suite.name, suite.hash, tuple(suite.clip_ids))
+    if getattr(args, "only", None):
+        try:
+            suite = suites.select_clips(suite, args.only)
+        except ValueError as exc:
+            raise ClipError(str(exc)) from None
     if not render:
-        return [], SuiteInfo(suite.name, suite.hash)
+        return [], info
     clips = ensure_rendered(suite, executor=getattr(args, "executor", "local"), workers=getattr(args, "workers", 1),
                             ray_address=getattr(args, "ray_address", None))
-    return [Path(c) for c in clips], SuiteInfo(suite.name, suite.hash)
+    return [Path(c) for c in clips], info
 
 
 def adapters_from(args):
@@ -98,7 +108,8 @@ def score_and_publish(args, clips, suite, adapters) -> tuple[dict, Path, list[di
     interrupted run leaves it as it was); raises ClipError before any adapter starts."""
     out_dir = args.results / suite.name
     results = run_adapters(clips, adapters, out_dir, suite, timeout_s=args.timeout, jobs=args.jobs)
-    board, page = publish(out_dir, suite.name, suite.hash, [load_clip(c) for c in clips], args.previews, results)
+    board, page = publish(out_dir, suite.name, suite.hash, [load_clip(c) for c in clips], args.previews, results,
+                          expected_clips=suite.clip_ids)
     return board, page, results
 
 
