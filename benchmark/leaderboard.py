@@ -229,6 +229,10 @@ def reading_notes(board: dict) -> list[str]:
         notes.append(f"Partial: {len(board['clips'])} of {len(board['clips']) + len(missing)} clips scored so far "
                      f"(the suite is scored in parts, `wavebench run --only`); not yet scored: {', '.join(missing)}. "
                      f"Every rate here is over the scored clips only.")
+    mixed = [f"{row['adapter']} ({', '.join(row['adapter_version'])})" for row in rows if len(row["adapter_version"]) > 1]
+    if mixed:
+        notes.append(f"Scored by more than one version of the same adapter (parts scored at different times): "
+                     f"{'; '.join(mixed)}. Such a row mixes two detectors: score its clips again.")
     if len(board["clips"]) < SMALL_SUITE_CLIPS:
         notes.append(f"Only {len(board['clips'])} clips: the intervals are wide and these are not the paper's "
                      f"figures (the paper's Tables II-IV are over 22-100 clips per cell; docs/reproduction.md).")

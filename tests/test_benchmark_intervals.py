@@ -213,3 +213,11 @@ def test_a_suite_scored_in_two_parts_adds_up_to_one_board(tmp_path, monkeypatch,
     assert whole["suite_hash"] == board["suite_hash"] and "partial" not in (tmp_path / "r" / "field" / "leaderboard.md").read_text()
     assert wavebench(run + ["--only", "run-*"]) == 2
     assert "--only: 'run-*' matches no clip of suite field (its clips: wave-1, wave-2, walk-1)" in capsys.readouterr().err
+
+
+def test_a_row_scored_by_two_adapter_versions_is_named():
+    first, second = result("det", "c0"), result("det", "c1")
+    second["adapter_version"] = "2"
+    md = leaderboard.markdown(leaderboard.build([first, second], "s", "h", ("c0", "c1")))
+    assert "more than one version of the same adapter" in md and "det (1, 2)" in md
+    assert "more than one version" not in leaderboard.markdown(leaderboard.build([first], "s", "h", ("c0",)))
