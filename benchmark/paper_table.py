@@ -39,6 +39,12 @@ def paper_first_try(clips: list) -> dict[str, bool]:
     return out
 
 
+def paper_success(clips: list) -> dict[str, bool]:
+    """Per clip id: whether the paper's trial succeeded (Table IV, one retry allowed)."""
+    return {clip["id"]: clip["tags"]["paper_outcome"] == "Success" for clip in clips
+            if isinstance(clip, dict) and "paper_outcome" in (clip.get("tags") or {})}
+
+
 def first_try_agreement(out_dir: Path, adapter: str, suite_hash: str, first_try: dict[str, bool]) -> str:
     """'k/n': trials where the adapter's outcome (success or not) is the paper's first try's."""
     outcomes = {r["clip_id"]: (r["score"].get("trial") or {}).get("outcome") == "success"
@@ -56,6 +62,8 @@ def table_rows(suite: str, results: Path, adapters: list[str]) -> list[str]:
         return [f"| {suite} | (not scored: no {board_path}) | | | | | | | |"]
     board = json.loads(board_path.read_text())
     rows = {row["adapter"]: row for row in board["rows"]}
+    if board.get("missing_clips"):
+        return partial_rows(suite, board, document.get("clips") or [], first_try, results, adapters)
     if not paper:
         lines = []
     elif "success_rate" in paper:
@@ -82,6 +90,30 @@ def table_rows(suite: str, results: Path, adapters: list[str]) -> list[str]:
             f"{percent(m['fdr'])} | {percent(m['mr'])} | {percent(walk.get('fdr'))} / {percent(run.get('fdr'))} | "
             f"{percent(m.get('trial_success'))} | {m.get('trial_mean_tries') or 'n/a'} | "
             f"{first_try_agreement(results / suite, name, board['suite_hash'], first_try) if first_try else ''} |")
+    return lines
+
+
+def partial_rows(suite: str, board: dict, clips: list, first_try: dict, results: Path, adapters: list[str]) -> list[str]:
+    """A suite scored in parts: the paper's outcomes on the scored trials only, never its total."""
+    scored = board["clips"]
+    label = f"{suite} (partial: {len(scored)} of {len(scored) + len(board['missing_clips'])} clips)"
+    success = {c: ok for c, ok in paper_success(clips).items() if c in scored}
+    first = {c: ok for c, ok in first_try.items() if c in scored}
+    lines = []
+    if success:
+        lines.append(f"| {label} | paper, Table IV on these {len(success)} trials (one retry allowed) | | | | | "
+                     f"{percent(sum(success.values()) / len(success))} ({sum(success.values())}/{len(success)}) | | |")
+        lines.append(f"| {label} | paper, first try only, these trials | | | | | "
+                     f"{percent(sum(first.values()) / len(first))} ({sum(first.values())}/{len(first)}) | 1 | |")
+    rows = {row["adapter"]: row for row in board["rows"]}
+    for name in adapters:
+        m = (rows.get(name) or {}).get("metrics")
+        if m is None:
+            lines.append(f"| {label} | {name}: not in the leaderboard | | | | | | | |")
+            continue
+        lines.append(f"| {label} | {name} | {percent(m['dr'])} | {percent(m['fdr'])} | {percent(m['mr'])} | | "
+                     f"{percent(m.get('trial_success'))} | {m.get('trial_mean_tries') or 'n/a'} | "
+                     f"{first_try_agreement(results / suite, name, board['suite_hash'], first) if first else ''} |")
     return lines
 
 

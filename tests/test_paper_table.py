@@ -33,3 +33,21 @@ def test_agreement_counts_the_trials_whose_outcome_is_the_papers_first_try(tmp_p
     first_try = {"a": True, "b": False, "c": True, "d": False}
     assert first_try_agreement(tmp_path, "x", "h", first_try) == "2/3"
     assert first_try_agreement(tmp_path, "y", "h", first_try) == "n/a"
+
+
+def test_a_partial_board_gives_the_papers_outcomes_on_its_scored_trials_only(tmp_path):
+    import json
+    from benchmark.paper_table import table_rows
+    for clip_id, success in (("trial-01", True), ("trial-06", False)):
+        write_result(tmp_path / "uav-trials", dict(result(clip_id, success), adapter="reference_cpp_paper"), None)
+    board = {"suite_hash": "h", "clips": ["trial-01", "trial-06"],
+             "missing_clips": [f"trial-{i:02d}" for i in range(1, 23) if i not in (1, 6)],
+             "rows": [{"adapter": "reference_cpp_paper",
+                       "metrics": {"dr": 0.5, "fdr": 0.0, "mr": 0.5, "trial_success": 0.5, "trial_mean_tries": None}}]}
+    (tmp_path / "uav-trials" / "leaderboard.json").write_text(json.dumps(board))
+    lines = table_rows("uav-trials", tmp_path, ["reference_cpp_paper"])
+    assert all("uav-trials (partial: 2 of 22 clips)" in line for line in lines)
+    # Table IV: trial 1 succeeded at the first try, trial 6 failed (4 tries)
+    assert "Table IV on these 2 trials (one retry allowed) | | | | | 50.0 % (1/2)" in lines[0]
+    assert "first try only, these trials | | | | | 50.0 % (1/2)" in lines[1]
+    assert lines[2].endswith("| 50.0 % | n/a | 2/2 |") and "81.8" not in "".join(lines)
