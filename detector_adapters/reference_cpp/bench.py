@@ -14,8 +14,10 @@ left out; decoding is not part of any stage.
 Then, at 640x480 and 160x120 (the sizes the authors' library was timed at, LIBRARY_MS),
 it runs our presets on the same clip in turn, `--repeats` rounds interleaved, and prints
 each one's median over the rounds of its CPU ms/frame (stage `total`), the library's figure
-divided by it, and its ratio to the `paper` preset. `--video` adds real clips (any size;
-the library's figure is shown only at those two sizes). The machine's load is printed
+divided by it, its ratio to the `paper` preset, and `original`'s time over it with the range
+that implies for the library's (ORIGINAL_OVER_LIBRARY: the library's figures come from another
+day; that ratio comes from this run). `--video` adds real clips (any size; the library's
+figure is shown only at those two sizes). The machine's load is printed
 before and after: CPU time does not count waiting, but shared caches still slow the work.
 """
 from __future__ import annotations
@@ -46,6 +48,12 @@ SETUPS = (  # (width, height, fps, figure scale, preset): the sources of the pap
 # this project's machine (../shared/real/README.md): (ms/frame, its feature count).
 LIBRARY_MS = {(640, 480): (6.14, 500), (160, 120): (1.66, 100)}
 TARGET_SPEEDUP = 3.0  # issue 10: ours >= 3x faster than the library at the same size
+# The library's figures were taken on another day, and this machine's speed moves from day to
+# day (the unchanged `paper` preset: 13.3 then 21.1 ms at 640x480). What ties them to a run
+# today: measured side by side, the `original` preset ran 1.1-1.5x faster than the library at
+# equal feature counts (../shared/real/README.md). So ours / library, from one run, lies in
+# [1.1, 1.5] x original / ours; the target holds for sure when original / ours >= 3 / 1.1.
+ORIGINAL_OVER_LIBRARY = (1.1, 1.5)
 # Our presets timed against the library: at 640x480 with its 500 features (original's own
 # config is kth.ini's 100), at 160x120 as each preset ships (kth and original: 100).
 COMPARED = {
@@ -112,13 +120,18 @@ def print_comparison(binary: Path, label: str, source: list[str], size: tuple[in
     library = LIBRARY_MS.get(size)
     heading = f"library {library[0]:.2f} ms/frame with {library[1]} features" if library else "no library figure"
     print(f"\n{label} ({size[0]}x{size[1]}): {heading}; median of {repeats} interleaved runs, CPU time")
-    print(f"  {'preset':<12}{'features':>9}{'ms/frame':>10}{'library/ours':>14}{'ours/paper':>12}")
+    low, high = ORIGINAL_OVER_LIBRARY
+    print(f"  {'preset':<12}{'features':>9}{'ms/frame':>10}{'library/ours':>14}{'ours/paper':>12}"
+          f"{'original/ours':>15}{'library/ours via original':>27}")
     for name, extra in presets:
         speedup = f"{library[0] / medians[name]:.2f}x" if library else "-"
+        via = medians["original"] / medians[name]
         print(f"  {name:<12}{corner_budget(binary, name, extra, size):>9}{medians[name]:>10.3f}{speedup:>14}"
-              f"{medians[name] / medians['paper']:>12.2f}")
+              f"{medians[name] / medians['paper']:>12.2f}{via:>14.2f}x{f'{low * via:.2f}-{high * via:.2f}x':>27}")
     if library:
-        print(f"  target: <= {library[0] / TARGET_SPEEDUP:.2f} ms/frame ({TARGET_SPEEDUP:g}x faster than the library)")
+        print(f"  target: <= {library[0] / TARGET_SPEEDUP:.2f} ms/frame ({TARGET_SPEEDUP:g}x faster than the library's "
+              f"figure, another day); from this run alone: original/ours >= {TARGET_SPEEDUP / low:.2f}x "
+              f"(original ran {low:g}-{high:g}x faster than the library side by side)")
 
 
 def video_size(path: Path) -> tuple[int, int]:
