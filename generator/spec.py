@@ -251,7 +251,26 @@ def resolve_document(doc: SpecDocument) -> dict:
     _check_view_inside_world(doc, spec)
     spec["actors"] = _resolve_actors(doc, spec)
     spec["generator_version"] = source_version()
-    return spec
+    return rounded_floats(spec)
+
+
+SPEC_SIGNIFICANT_DIGITS = 10
+
+
+def rounded_floats(value):
+    """Every float to SPEC_SIGNIFICANT_DIGITS significant digits. Values drawn from the seed
+    pass through numpy's vectorised exp and the like, whose last bit depends on the CPU's
+    instruction set (AVX-512 or not): unrounded, the same scene resolved to another spec, and
+    so another cache key and suite hash, on another machine."""
+    if isinstance(value, float):
+        return float(f"{value:.{SPEC_SIGNIFICANT_DIGITS}g}")
+    if isinstance(value, dict):
+        return {key: rounded_floats(item) for key, item in value.items()}
+    if isinstance(value, list):
+        return [rounded_floats(item) for item in value]
+    if isinstance(value, tuple):
+        return tuple(rounded_floats(item) for item in value)
+    return value
 
 
 def _resolve_camera(doc: SpecDocument, spec: dict) -> None:

@@ -84,6 +84,21 @@ def test_resolution_is_deterministic_and_idempotent():
     assert other["shake"]["components"] != a["shake"]["components"]
 
 
+def test_a_last_bit_of_difference_in_numpys_maths_leaves_the_spec_unchanged(monkeypatch):
+    # numpy's vectorised exp (the shake's log-uniform frequencies) differs in the last bit
+    # between CPUs with and without AVX-512: the same scene must still resolve to one spec.
+    text = "seed: 4\nworld: {trees: {count: 3}}\n"
+    here = resolve_text(text, "s.yaml")
+    one_ulp_up = np.exp
+    monkeypatch.setattr(shake.np, "exp", lambda x: np.nextafter(one_ulp_up(x), np.inf))
+    elsewhere = resolve_text(text, "s.yaml")
+    assert elsewhere == here
+    hz = [c["hz"] for c in here["shake"]["components"]]
+    assert all(len(repr(v).replace(".", "").lstrip("0").split("e")[0]) <= 10 for v in hz)
+    monkeypatch.setattr(shake.np, "exp", lambda x: one_ulp_up(x) * 1.001)
+    assert resolve_text(text, "s.yaml")["shake"] != here["shake"]  # a real change still shows
+
+
 def test_overrides_are_merged_before_validation(tmp_path):
     path = tmp_path / "s.yaml"
     path.write_text("duration: 2\ncamera: {fps: 20}\n")
