@@ -213,6 +213,8 @@ def test_a_suite_scored_in_two_parts_adds_up_to_one_board(tmp_path, monkeypatch,
     assert whole["suite_hash"] == board["suite_hash"] and "partial" not in (tmp_path / "r" / "field" / "leaderboard.md").read_text()
     assert wavebench(run + ["--only", "run-*"]) == 2
     assert "--only: 'run-*' matches no clip of suite field (its clips: wave-1, wave-2, walk-1)" in capsys.readouterr().err
+    assert wavebench(["run", "--clips", str(tmp_path), "--only", "wave-1", "--adapters", "null"]) == 2
+    assert "--only picks clips of a suite (--suite)" in capsys.readouterr().err
 
 
 def test_a_row_scored_by_two_adapter_versions_is_named():

@@ -65,6 +65,9 @@ def resolve_source(args, render: bool = True) -> tuple[list[Path], SuiteInfo]:
     With `render=False` a suite is only loaded (for its name and hash) and no clip is listed.
     """
     if args.clips is not None:
+        if getattr(args, "only", None):
+            raise ClipError("--only picks clips of a suite (--suite); with --clips, point it at a folder "
+                            "holding only the clips to score")
         clips = find_clips(args.clips)
         name = args.name or args.clips.resolve().name
         if not SAFE_NAME.match(name):
