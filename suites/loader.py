@@ -113,7 +113,7 @@ def select_clips(suite: Suite, patterns: str) -> Suite:
     ids = [clip.id for clip in suite.clips]
     chosen: set[str] = set()
     for token in tokens:
-        matched = fnmatch.filter(ids, token)
+        matched = [clip_id for clip_id in ids if fnmatch.fnmatchcase(clip_id, token)]
         if not matched:
             raise ValueError(f"--only: '{token}' matches no clip of suite {suite.name} "
                              f"(its clips: {_id_range(ids)})")
