@@ -61,7 +61,6 @@ def table_rows(suite: str, results: Path, adapters: list[str]) -> list[str]:
     if not board_path.is_file():
         return [f"| {suite} | (not scored: no {board_path}) | | | | | | | |"]
     board = json.loads(board_path.read_text())
-    rows = {row["adapter"]: row for row in board["rows"]}
     if board.get("missing_clips"):
         return partial_rows(suite, board, document.get("clips") or [], first_try, results, adapters)
     if not paper:
@@ -77,16 +76,24 @@ def table_rows(suite: str, results: Path, adapters: list[str]) -> list[str]:
         lines = [f"| {suite} | paper ({paper['dataset']}, {paper['clips_per_action']} clips/action) | "
                  f"{percent(paper['detection_rate'])} | {percent(paper['fdr_wave'])} | {percent(paper['miss_rate'])} | "
                  f"{percent(paper['fdr_walk'])} / {percent(paper['fdr_run'])} | | | |"]
+    return lines + adapter_lines(suite, suite, board, adapters, results, first_try)
+
+
+def adapter_lines(label: str, suite: str, board: dict, adapters: list[str], results: Path,
+                  first_try: dict[str, bool]) -> list[str]:
+    """One row per adapter named: its rates on the board, and its agreement with the paper's first tries."""
+    rows = {row["adapter"]: row for row in board["rows"]}
+    lines = []
     for name in adapters:
         row = rows.get(name)
         if row is None:
-            lines.append(f"| {suite} | {name}: not in the leaderboard | | | | | | | |")
+            lines.append(f"| {label} | {name}: not in the leaderboard | | | | | | | |")
             continue
         m = row["metrics"]
         walk = (m.get("table3") or {}).get("walk", {})
         run = (m.get("table3") or {}).get("run", {})
         lines.append(
-            f"| {suite} | {name} ({m['signal_clips']} wave, {m['no_signal_clips']} other) | {percent(m['dr'])} | "
+            f"| {label} | {name} ({m['signal_clips']} wave, {m['no_signal_clips']} other) | {percent(m['dr'])} | "
             f"{percent(m['fdr'])} | {percent(m['mr'])} | {percent(walk.get('fdr'))} / {percent(run.get('fdr'))} | "
             f"{percent(m.get('trial_success'))} | {m.get('trial_mean_tries') or 'n/a'} | "
             f"{first_try_agreement(results / suite, name, board['suite_hash'], first_try) if first_try else ''} |")
@@ -105,16 +112,7 @@ def partial_rows(suite: str, board: dict, clips: list, first_try: dict, results:
                      f"{percent(sum(success.values()) / len(success))} ({sum(success.values())}/{len(success)}) | | |")
         lines.append(f"| {label} | paper, first try only, these trials | | | | | "
                      f"{percent(sum(first.values()) / len(first))} ({sum(first.values())}/{len(first)}) | 1 | |")
-    rows = {row["adapter"]: row for row in board["rows"]}
-    for name in adapters:
-        m = (rows.get(name) or {}).get("metrics")
-        if m is None:
-            lines.append(f"| {label} | {name}: not in the leaderboard | | | | | | | |")
-            continue
-        lines.append(f"| {label} | {name} | {percent(m['dr'])} | {percent(m['fdr'])} | {percent(m['mr'])} | | "
-                     f"{percent(m.get('trial_success'))} | {m.get('trial_mean_tries') or 'n/a'} | "
-                     f"{first_try_agreement(results / suite, name, board['suite_hash'], first) if first else ''} |")
-    return lines
+    return lines + adapter_lines(label, suite, board, adapters, results, first)
 
 
 def main(argv: list[str] | None = None) -> int:

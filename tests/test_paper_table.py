@@ -43,7 +43,8 @@ def test_a_partial_board_gives_the_papers_outcomes_on_its_scored_trials_only(tmp
     board = {"suite_hash": "h", "clips": ["trial-01", "trial-06"],
              "missing_clips": [f"trial-{i:02d}" for i in range(1, 23) if i not in (1, 6)],
              "rows": [{"adapter": "reference_cpp_paper",
-                       "metrics": {"dr": 0.5, "fdr": 0.0, "mr": 0.5, "trial_success": 0.5, "trial_mean_tries": None}}]}
+                       "metrics": {"dr": 0.5, "fdr": 0.0, "mr": 0.5, "trial_success": 0.5, "trial_mean_tries": None,
+                                   "signal_clips": 2, "no_signal_clips": 0}}]}
     (tmp_path / "uav-trials" / "leaderboard.json").write_text(json.dumps(board))
     lines = table_rows("uav-trials", tmp_path, ["reference_cpp_paper"])
     assert all("uav-trials (partial: 2 of 22 clips)" in line for line in lines)
