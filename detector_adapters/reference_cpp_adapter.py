@@ -122,7 +122,7 @@ class ReferenceCppOriginal(_ReferenceCpp):
 class ReferenceCppWavebench(_ReferenceCpp):
     name = "reference_cpp_wavebench"
     preset = "wavebench"
-    version = "9"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 38,500 px of frame up unchanged); 8: LK window 9 on 2 levels, RANSAC homography at 2 px (speed); 9: D only where it is read, its threshold from every 4th pixel (speed)
+    version = "10"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 38,500 px of frame up unchanged); 8: LK window 9 on 2 levels, RANSAC homography at 2 px (speed); 9: D only where it is read, its threshold from every 4th pixel (speed); 10: our own RANSAC with a least-squares refit, 5.2 corners per 1000 px (100 on 160x120; unchanged from 96,200 px up) (speed)
     uses_platform = True
     description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
                    "a corner budget by frame size, only moving features clustered, blurred motion image, failure checks; eps in metres "
@@ -178,8 +178,8 @@ class ReferenceCppWavebenchNoSymmetry(ReferenceCppWavebench):
 class ReferenceCppWavebenchNoCornerBudget(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_no_corner_budget"
     settings = ("max_features_per_kpx=0",)
-    description = ("wavebench, ablation: 500 corners on every frame, not at most 13 per 1000 px "
-                   "(differs on frames under 38,500 px, e.g. KTH's 160x120)")
+    description = ("wavebench, ablation: 500 corners on every frame, not at most 5.2 per 1000 px "
+                   "(differs on frames under 96,200 px, e.g. KTH's 160x120)")
 
 
 class ReferenceCppWavebenchV7Tracking(ReferenceCppWavebench):
@@ -187,6 +187,13 @@ class ReferenceCppWavebenchV7Tracking(ReferenceCppWavebench):
     settings = ("lk_window=15", "lk_levels=3", "homography_method=lmeds")
     description = ("wavebench, ablation of v8's speed settings: LK window 15 on 3 levels and the "
                    "LMedS homography, as v7")
+
+
+class ReferenceCppWavebenchV9Speed(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_v9_speed"
+    settings = ("homography_method=ransac", "max_features_per_kpx=13")
+    description = ("wavebench, ablation of v10's speed settings: OpenCV's RANSAC with LM refinement "
+                   "and 13 corners per 1000 px (250 on 160x120), as v9")
 
 
 class ReferenceCppWavebenchDenseMotion(ReferenceCppWavebench):

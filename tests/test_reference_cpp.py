@@ -453,8 +453,11 @@ def test_ego_motion_check_holds_the_estimate_against_the_true_homographies(binar
 
 
 def test_report_clusters_counts_each_frames_clusters_and_the_boxes_kept_from_them(binary, clips):
+    # The paper's 500 corners on this 256x192 clip, not v10's 5.2 per 1000 px (256 here): the
+    # report is under test, and with 256 corners the waver's cluster is kept in 89 of 149
+    # frames (500: 137), the same 41 frames with a periodic stationary track either way.
     def processed(name):
-        records = detect(binary, clips[name], *TUNED, "--set", "report_clusters=true")
+        records = detect(binary, clips[name], *TUNED, "--set", "max_features_per_kpx=0", "--set", "report_clusters=true")
         return [r for r in records[1:] if "skipped" not in r]
 
     wave, still = processed("wave"), processed("still")

@@ -27,7 +27,7 @@ add_custom_command(
 
 add_library(refdet_core STATIC
   src/params.cpp src/geometry.cpp src/dbscan.cpp src/hungarian.cpp src/periodicity.cpp
-  src/feature_tracker.cpp src/ego_motion.cpp src/motion_image.cpp src/sparse_motion.cpp src/salient_detector.cpp
+  src/feature_tracker.cpp src/ego_motion.cpp src/homography_fit.cpp src/motion_image.cpp src/sparse_motion.cpp src/salient_detector.cpp
   src/track_bank.cpp src/gesture_classifier.cpp src/pipeline.cpp src/output.cpp
   src/frame_source.cpp src/platform.cpp ${EMBEDDED_CPP})
 target_include_directories(refdet_core PUBLIC src ${OpenCV_INCLUDE_DIRS})

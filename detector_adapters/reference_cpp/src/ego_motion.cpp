@@ -8,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 
 #include "geometry.hpp"
+#include "homography_fit.hpp"
 
 namespace refdet {
 namespace {
@@ -116,12 +117,26 @@ std::vector<bool> EgoMotionEstimator::left_out_of_fit(const FeatureMatches& matc
 
 EgoMotionEstimator::EgoMotionEstimator(const Params& params)
     : params_(params), method_(cv::LMEDS), ransac_px_(3.0) {
-    if (params.homography_method == "ransac") {
+    if (params.homography_method == "ransac" || params.homography_method == "ransac_dlt") {
         method_ = cv::RANSAC;
         ransac_px_ = params.homography_ransac_px;
+        own_ransac_ = params.homography_method == "ransac_dlt";
     } else if (params.homography_method != "lmeds") {
         throw unknown_choice("homography_method", params.homography_method);
     }
+}
+
+// T_t^{t-1} from the fitted matches (frame t points onto frame t-1 points) and its inlier
+// mask over them; empty when there is none.
+cv::Mat EgoMotionEstimator::fitted_homography(const FeatureMatches& fit, cv::Mat& mask) const {
+    if (!own_ransac_)
+        return cv::findHomography(fit.cur, fit.prev, method_, ransac_px_, mask, params_.homography_max_iters,
+                                  params_.homography_confidence);
+    const RansacDltOptions options{ransac_px_, params_.homography_max_iters, params_.homography_confidence};
+    const std::optional<HomographyFit> found = fit_homography_ransac_dlt(fit.cur, fit.prev, options);
+    if (!found) return {};
+    mask = cv::Mat(found->inlier, true);
+    return cv::Mat(found->h);
 }
 
 std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matches, cv::Size frame,
@@ -141,8 +156,7 @@ std::optional<EgoMotion> EgoMotionEstimator::estimate(const FeatureMatches& matc
     const FeatureMatches fitted = left_out.empty() ? FeatureMatches{} : without(matches, left_out);
     const FeatureMatches& fit = left_out.empty() ? matches : fitted;
     cv::Mat mask;
-    const cv::Mat h = cv::findHomography(fit.cur, fit.prev, method_, ransac_px_, mask,
-                                         params_.homography_max_iters, params_.homography_confidence);
+    const cv::Mat h = fitted_homography(fit, mask);
     if (h.empty()) {
         failure = "motion estimation failed: no homography from " + std::to_string(n) + " matches";
         return std::nullopt;

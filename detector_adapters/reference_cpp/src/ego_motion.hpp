@@ -4,6 +4,8 @@
 // all three: LMedS sampling, inlier mask from the median residual, LM refinement).
 // homography_method = ransac samples with RANSAC instead (ours, for speed); OpenCV seeds its
 // sampler with a fixed state on every call, so both methods are deterministic.
+// homography_method = ransac_dlt: our own RANSAC and least-squares refit (homography_fit.hpp),
+// no LM step (ours, for speed on small frames), also seeded alike on every call.
 #pragma once
 #include <optional>
 #include <string>
@@ -38,9 +40,12 @@ private:
     // homography_grid_columns); empty when every match is fitted, also when too few would remain.
     std::vector<bool> left_out_of_fit(const FeatureMatches& matches, cv::Size frame, const std::vector<Box>& movers) const;
 
+    cv::Mat fitted_homography(const FeatureMatches& fit, cv::Mat& mask) const;
+
     const Params& params_;
     int method_;              // cv::LMEDS or cv::RANSAC, from homography_method
     double ransac_px_;        // inlier threshold; LMedS takes its own from the median
+    bool own_ransac_ = false; // homography_method = ransac_dlt: fit_homography_ransac_dlt, not OpenCV
 };
 
 }  // namespace refdet

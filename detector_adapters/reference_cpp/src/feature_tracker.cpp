@@ -97,6 +97,12 @@ int corner_budget(const Params& params, cv::Size frame) {
     return std::max(4, std::min(params.max_features, static_cast<int>(std::lround(by_area))));
 }
 
+int lk_levels_for(const Params& params, cv::Size frame) {
+    int levels = params.lk_levels;
+    while (levels > 0 && params.lk_min_top_width > 0 && (frame.width >> levels) < params.lk_min_top_width) --levels;
+    return levels;
+}
+
 std::unique_ptr<const CornerOrder> make_corner_order(const Params& params) {
     if (params.corner_order == "strongest") return std::make_unique<StrongestFirst>();
     if (params.corner_order == "library") return std::make_unique<LibrarySort>();
@@ -139,8 +145,9 @@ std::vector<cv::Point2f> FeatureTracker::detect(const cv::Mat& grey) {
 
 FeatureMatches FeatureTracker::track(const cv::Mat& grey) {
     const cv::Size window(params_.lk_window, params_.lk_window);
+    const int levels = lk_levels_for(params_, grey.size());
     std::vector<cv::Mat> pyramid;
-    if (fast_path_) cv::buildOpticalFlowPyramid(grey, pyramid, window, params_.lk_levels);
+    if (fast_path_) cv::buildOpticalFlowPyramid(grey, pyramid, window, levels);
 
     FeatureMatches matches;
     if (!prev_corners_.empty()) {
@@ -150,10 +157,10 @@ FeatureMatches FeatureTracker::track(const cv::Mat& grey) {
                                         params_.lk_iterations, params_.lk_epsilon);
         if (fast_path_)
             cv::calcOpticalFlowPyrLK(prev_pyramid_, pyramid, prev_corners_, next, status, cv::noArray(),
-                                     window, params_.lk_levels, criteria);
+                                     window, levels, criteria);
         else
             cv::calcOpticalFlowPyrLK(prev_grey_, grey, prev_corners_, next, status, cv::noArray(), window,
-                                     params_.lk_levels, criteria);
+                                     levels, criteria);
         const cv::Rect2f frame(0, 0, static_cast<float>(grey.cols), static_cast<float>(grey.rows));
         for (size_t i = 0; i < next.size(); ++i) {
             if (!status[i] || (!params_.lk_keep_outside && !frame.contains(next[i]))) continue;

@@ -26,6 +26,9 @@ public:
 // Corners kept per frame of this size: max_features, or fewer on small frames when
 // max_features_per_kpx is set.
 int corner_budget(const Params& params, cv::Size frame);
+// LK pyramid levels above the base for a frame: lk_levels, fewer when lk_min_top_width > 0
+// and the top level would be narrower than it (never below 0).
+int lk_levels_for(const Params& params, cv::Size frame);
 // The strategy for params.corner_order; throws ConfigError for an unknown value.
 std::unique_ptr<const CornerOrder> make_corner_order(const Params& params);
 

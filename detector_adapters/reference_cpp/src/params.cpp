@@ -122,7 +122,7 @@ ConfigError unknown_choice(const string& key, const string& value) {
 void Params::validate(const string& where) const {
     require_one_of(where, "corner_order", corner_order, {"strongest", "library"});
     require_one_of(where, "motion_accumulation", motion_accumulation, {"16bit", "8bit_signed"});
-    require_one_of(where, "homography_method", homography_method, {"lmeds", "ransac"});
+    require_one_of(where, "homography_method", homography_method, {"lmeds", "ransac", "ransac_dlt"});
     require_one_of(where, "dbscan_normalise", dbscan_normalise, {"minmax", "image"});
     require_one_of(where, "dbscan_metric", dbscan_metric, {"l1", "l2"});
     require_one_of(where, "box_size_test", box_size_test, {"area", "sides"});
@@ -141,6 +141,7 @@ void Params::validate(const string& where) const {
     require(min_matches >= 4, where, "min_matches", "must be >= 4 (a homography needs 4 matches)");
     require(lk_window >= 3, where, "lk_window", "must be >= 3");
     require(lk_levels >= 0, where, "lk_levels", "must be >= 0");
+    require(lk_min_top_width >= 0, where, "lk_min_top_width", "must be >= 0 (0 = off)");
     require(homography_min_inliers >= 0, where, "homography_min_inliers", "must be >= 0");
     require(homography_max_shift >= 0, where, "homography_max_shift", "must be >= 0 (0 = no test)");
     require(homography_exclude_margin >= 0, where, "homography_exclude_margin", "must be >= 0");

@@ -1,8 +1,8 @@
 // Unit tests of the pipeline's building blocks against known answers: DBSCAN (a
 // hand-made layout, grid index == brute force, the library's per-frame eps), the
 // assignment (hand-made matrices, and == exhaustive search), the significance test
-// (closed forms), the homography chain (composition, LMedS and RANSAC estimation with outliers), the reduced motion image,
-// the box tests before inflation, the motion sum's saturation, the FAST threshold, the
+// (closed forms), the homography chain (composition, LMedS, RANSAC and our RANSAC-DLT estimation with outliers, the 4-point and least-squares fits), the reduced motion image,
+// the box tests before inflation, the motion sum's saturation, the FAST threshold, the LK levels by frame size, the
 // window length, the Kalman step after skipped frames, the track timeout, the library's corner order, LK matches outside the
 // frame, integer boxes, which observations start tracks, the symmetry test on level views, the presets,
 // and the stage strategies each enumeration value picks at construction. Exit status 0 = all passed.
@@ -22,6 +22,7 @@
 #include "ego_motion.hpp"
 #include "feature_tracker.hpp"
 #include "geometry.hpp"
+#include "homography_fit.hpp"
 #include "gesture_classifier.hpp"
 #include "hungarian.hpp"
 #include "motion_image.hpp"
@@ -425,6 +426,19 @@ void test_corner_budget_by_frame_size() {
     tracker.track(img);
     const int tracked = static_cast<int>(tracker.track(img).cur.size());
     check(tracked == 250, "corner budget: a noisy 160x120 frame keeps 250 corners (" + std::to_string(tracked) + ")");
+}
+
+void test_lk_levels_by_frame_size() {
+    Params p;
+    p.lk_levels = 2;
+    check(lk_levels_for(p, cv::Size(160, 120)) == 2, "LK levels: lk_levels at any size by default (paper)");
+    p.lk_min_top_width = 60;
+    check(lk_levels_for(p, cv::Size(160, 120)) == 1 && lk_levels_for(p, cv::Size(640, 480)) == 2 &&
+              lk_levels_for(p, cv::Size(240, 180)) == 2 && lk_levels_for(p, cv::Size(50, 40)) == 0,
+          "LK levels: fewer only where the top level would be under 60 px wide");
+    Params bad;
+    bad.lk_min_top_width = -1;
+    check(throws_config_error([&bad] { bad.validate("test"); }), "lk_min_top_width refuses -1");
 }
 
 void test_one_fast_pass_gives_the_halving_corners() {
@@ -892,6 +906,50 @@ void test_homography_ransac() {
               first->inlier == second->inlier, "ransac: the same matches give the same homography");
     p.homography_method = "msac";
     check(throws_config_error([&p] { EgoMotionEstimator{p}; }), "EgoMotionEstimator refuses homography_method msac");
+
+    // ransac_dlt (ours): the same matches through our own sampler, 4-point solve and refit.
+    p.homography_method = "ransac_dlt";
+    p.homography_ransac_px = 2.0;
+    const EgoMotionEstimator dlt(p);
+    const auto own = dlt.estimate(m, cv::Size(640, 480), failure);
+    const auto again = dlt.estimate(m, cv::Size(640, 480), failure);
+    check(own.has_value() && again.has_value(), "ransac_dlt: homography estimated");
+    const double own_worst = worst_mapping_error(own->t_to_prev, a);
+    check(own_worst < 0.5, "ransac_dlt: within 0.5 px over the frame (" + std::to_string(own_worst) + ")");
+    check(count_inliers(*own) == 105, "ransac_dlt: the 105 true matches are the inliers (" +
+                                          std::to_string(count_inliers(*own)) + ")");
+    check(cv::norm(cv::Mat(own->t_to_prev), cv::Mat(again->t_to_prev), cv::NORM_INF) == 0 && own->inlier == again->inlier,
+          "ransac_dlt: the same matches give the same homography");
+}
+
+// The pieces of ransac_dlt against known answers.
+void test_homography_fit_pieces() {
+    const cv::Matx33d a(1.01, 0.02, 3, -0.01, 0.99, -2, 1e-5, 2e-5, 1);
+    const cv::Point2d square[4] = {{10, 10}, {300, 20}, {290, 400}, {5, 380}};
+    cv::Point2d mapped[4];
+    for (int i = 0; i < 4; ++i) mapped[i] = apply_homography(a, square[i]);
+    const auto exact = homography_from_4(square, mapped);
+    check(exact.has_value() && worst_mapping_error(*exact, a) < 1e-6, "4-point homography: exact on 4 matches");
+    const cv::Point2d on_a_line[4] = {{0, 0}, {10, 10}, {20, 20}, {5, 300}};
+    check(!homography_from_4(on_a_line, mapped).has_value(), "4-point homography: three on a line is degenerate");
+    const cv::Point2d mirrored[4] = {{-10, 10}, {-300, 20}, {-290, 400}, {-5, 380}};
+    check(!homography_from_4(square, mirrored).has_value(), "4-point homography: a mirrored sample is refused");
+
+    std::vector<cv::Point2f> from, to;
+    cv::RNG rng(5);
+    for (int i = 0; i < 40; ++i) {
+        const cv::Point2d p(rng.uniform(0.0, 640.0), rng.uniform(0.0, 480.0));
+        from.emplace_back(p);
+        to.emplace_back(apply_homography(a, p));
+    }
+    std::vector<unsigned char> use(from.size(), 1);
+    const auto fitted = homography_least_squares(from, to, use);
+    check(fitted.has_value() && worst_mapping_error(*fitted, a) < 1e-3, "least squares: exact matches give T");
+    std::vector<unsigned char> three(from.size(), 0);
+    three[0] = three[1] = three[2] = 1;
+    check(!homography_least_squares(from, to, three).has_value(), "least squares: 3 matches are too few");
+    check(!fit_homography_ransac_dlt({from.begin(), from.begin() + 3}, {to.begin(), to.begin() + 3}, {}).has_value(),
+          "ransac_dlt: 3 matches give no homography");
 }
 
 // homography_grid_columns and homography_exclude_tracks (ours): 60 ground matches spread over
@@ -1081,6 +1139,7 @@ int main() {
     test_significance();
     test_homography_chain();
     test_homography_ransac();
+    test_homography_fit_pieces();
     test_homography_movers();
     test_motion_reduced();
     test_config_errors();
@@ -1090,6 +1149,7 @@ int main() {
     test_motion_sparse();
     test_fast_threshold();
     test_corner_budget_by_frame_size();
+    test_lk_levels_by_frame_size();
     test_one_fast_pass_gives_the_halving_corners();
     test_window_length();
     test_timeout_on_frames_without_observations();
