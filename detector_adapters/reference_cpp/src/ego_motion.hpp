@@ -5,7 +5,7 @@
 // homography_method = ransac samples with RANSAC instead (ours, for speed); OpenCV seeds its
 // sampler with a fixed state on every call, so both methods are deterministic.
 // homography_method = ransac_dlt: our own RANSAC and least-squares refit (homography_fit.hpp),
-// no LM step (ours, for speed on small frames), also seeded alike on every call.
+// no LM step (ours, for speed), also seeded alike on every call.
 #pragma once
 #include <optional>
 #include <string>
