@@ -74,6 +74,7 @@ cv::Mat MotionImage::image() const { return sparse_in_use_ ? sparse_->image() : 
 void MotionImage::update(const cv::Mat& full_t, const cv::Mat& full_prev, const cv::Matx33d& full_t_to_prev) {
     frame_size_ = full_t.size();
     sparse_in_use_ = sparse_ && SparseMotion::stats_stride(frame_size_, params_.motion_stats_samples) > 1;
+    scale_ = {1.0, 1.0};
     if (sparse_in_use_) {
         sparse_->update(full_t, full_prev, full_t_to_prev);
         return;

@@ -8,7 +8,8 @@
 // motion_sparse (ours, for speed): D is a SparseMotion (sparse_motion.hpp), evaluated only
 // where at() and mean_in() read it, on frames whose threshold statistic is taken on a grid
 // sparser than every pixel; on smaller frames (stride 1) the whole diff is needed for the
-// statistic anyway, and D is the dense one above.
+// statistic anyway, and D is the dense one above (reduced when motion_max_width asks; the
+// sparse D is always at the frame's resolution).
 #pragma once
 #include <deque>
 #include <memory>

@@ -151,8 +151,6 @@ void Params::validate(const string& where) const {
     require(motion_blur_ksize >= 0, where, "motion_blur_ksize", "must be >= 0");
     require(motion_max_width >= 0, where, "motion_max_width", "must be >= 0 (0 = full resolution)");
     require(motion_stats_samples >= 0, where, "motion_stats_samples", "must be >= 0 (0 = every pixel)");
-    require(!motion_sparse || motion_max_width == 0, where, "motion_sparse",
-            "needs motion_max_width = 0 (the sparse D is read at full resolution)");
     require(!motion_sparse || motion_blur_ksize <= 1 || motion_blur_ksize % 2 == 1, where, "motion_sparse",
             "needs an odd motion_blur_ksize (or 0/1: no blur)");
     require(homography_ransac_px > 0, where, "homography_ransac_px", "must be > 0");
