@@ -122,7 +122,7 @@ class ReferenceCppOriginal(_ReferenceCpp):
 class ReferenceCppWavebench(_ReferenceCpp):
     name = "reference_cpp_wavebench"
     preset = "wavebench"
-    version = "10"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 38,500 px of frame up unchanged); 8: LK window 9 on 2 levels, RANSAC homography at 2 px (speed); 9: D only where it is read, its threshold from every 4th pixel (speed); 10: our own RANSAC with a least-squares refit, 5.2 corners per 1000 px (100 on 160x120; unchanged from 96,200 px up) (speed)
+    version = "11"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 38,500 px of frame up unchanged); 8: LK window 9 on 2 levels, RANSAC homography at 2 px (speed); 9: D only where it is read, its threshold from every 4th pixel (speed); 10: our own RANSAC with a least-squares refit, 5.2 corners per 1000 px (100 on 160x120; unchanged from 96,200 px up) (speed); 11: one LK level fewer on frames under 240 px wide (speed)
     uses_platform = True
     description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
                    "a corner budget by frame size, only moving features clustered, blurred motion image, failure checks; eps in metres "
@@ -191,9 +191,22 @@ class ReferenceCppWavebenchV7Tracking(ReferenceCppWavebench):
 
 class ReferenceCppWavebenchV9Speed(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_v9_speed"
-    settings = ("homography_method=ransac", "max_features_per_kpx=13")
-    description = ("wavebench, ablation of v10's speed settings: OpenCV's RANSAC with LM refinement "
-                   "and 13 corners per 1000 px (250 on 160x120), as v9")
+    settings = ("homography_method=ransac", "max_features_per_kpx=13", "lk_min_top_width=0")
+    description = ("wavebench, ablation of v10's and v11's speed settings: OpenCV's RANSAC with LM refinement, "
+                   "13 corners per 1000 px (250 on 160x120) and 3 LK levels at every size, as v9")
+
+
+class ReferenceCppWavebenchV10Speed(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_v10_speed"
+    settings = ("lk_min_top_width=0",)
+    description = "wavebench, ablation of v11's speed setting: 3 LK levels on 160x120 too, as v10"
+
+
+class ReferenceCppWavebenchFastSmall(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_fast_small"
+    settings = ("motion_small_stride=2",)
+    description = ("wavebench for KTH-scale footage (people over ~50 px tall at 160x120): the motion image "
+                   "at every 2nd pixel on small frames, 1.4x faster there; it loses small figures")
 
 
 class ReferenceCppWavebenchDenseMotion(ReferenceCppWavebench):

@@ -1,7 +1,9 @@
-# The suite CI renders and scores: four tiny clips (160x120, 12 fps, 8 s = 96 frames)
-# that cover the signal, a walking distractor, a moving camera and swaying trees. 8 s
-# gives the reference detector's periodicity window (4 x fps frames) time to fill: on
-# the hovering waver it reports the signal after about 6 s.
+# The suite CI renders and scores: four tiny clips (160x120, 12 fps, 8 s = 96 frames; the
+# hovering waver 12 s) that cover the signal, a walking distractor, a moving camera and
+# swaying trees. The periodicity window is 4 x fps frames, and `wavebench` wants 10 frames of
+# periodic, stationary track after it, counted again after any failed homography: on the
+# hovering waver at 8 s, v10 reported the signal in the last frame only (a fit failed at
+# frame 30), so the clip could not tell a regression from noise; at 12 s it has 4 s of margin.
 name: ci-smoke
 description: CI smoke test - four tiny clips, renders and scores in a few minutes
 preset: final
@@ -10,7 +12,7 @@ definitions:
 clips:
   - id: wave-hover-9m
     scene: bases/field-hover.yaml
-    overrides: {duration: 8.0, camera: *tiny, flight.altitude_m: 9.0, render.preview: false}
+    overrides: {duration: 12.0, camera: *tiny, flight.altitude_m: 9.0, render.preview: false}
   - id: walk-hover-9m
     scene: bases/field-hover.yaml
     overrides:

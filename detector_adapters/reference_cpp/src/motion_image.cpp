@@ -81,8 +81,15 @@ void MotionImage::update(const cv::Mat& full_t, const cv::Mat& full_prev, const 
     }
     cv::Mat grey_t = full_t, grey_prev = full_prev;
     cv::Matx33d t_to_prev = full_t_to_prev;
-    const int s = reduction_for(full_t.cols, params_.motion_max_width);
-    if (s > 1) {
+    const bool point_samples = sparse_ && params_.motion_small_stride > 1;
+    const int s = point_samples ? params_.motion_small_stride : reduction_for(full_t.cols, params_.motion_max_width);
+    if (point_samples) {
+        // Pixel u of D is frame pixel s u: frame t-1 at those pixels, frame t warped to them.
+        const cv::Size reduced(full_t.cols / s, full_t.rows / s);
+        cv::resize(full_prev, grey_prev, reduced, 0, 0, cv::INTER_NEAREST);
+        scale_ = {static_cast<double>(s), static_cast<double>(s)};
+        t_to_prev = cv::Matx33d(1.0 / s, 0, 0, 0, 1.0 / s, 0, 0, 0, 1) * full_t_to_prev;
+    } else if (s > 1) {
         const cv::Size reduced(full_t.cols / s, full_t.rows / s);
         cv::resize(full_t, grey_t, reduced, 0, 0, cv::INTER_AREA);
         cv::resize(full_prev, grey_prev, reduced, 0, 0, cv::INTER_AREA);
@@ -97,6 +104,10 @@ void MotionImage::update(const cv::Mat& full_t, const cv::Mat& full_prev, const 
         cv::warpPerspective(grey_t, warped, t_to_prev, grey_prev.size(), cv::INTER_LINEAR,
                             cv::BORDER_TRANSPARENT);
         cv::absdiff(warped, grey_prev, diff);
+    } else if (point_samples) {
+        cv::Mat sampled;
+        cv::resize(grey_t, sampled, grey_prev.size(), 0, 0, cv::INTER_NEAREST);
+        cv::absdiff(sampled, grey_prev, diff);
     } else {
         cv::absdiff(grey_t, grey_prev, diff);
     }

@@ -150,6 +150,9 @@ void Params::validate(const string& where) const {
     require(motion_lowpass_frames >= 1, where, "motion_lowpass_frames", "must be >= 1");
     require(motion_blur_ksize >= 0, where, "motion_blur_ksize", "must be >= 0");
     require(motion_max_width >= 0, where, "motion_max_width", "must be >= 0 (0 = full resolution)");
+    require(motion_small_stride >= 1, where, "motion_small_stride", "must be >= 1 (1 = every pixel)");
+    require(motion_small_stride == 1 || motion_max_width == 0, where, "motion_small_stride",
+            "needs motion_max_width = 0 (both reduce the dense D)");
     require(motion_stats_samples >= 0, where, "motion_stats_samples", "must be >= 0 (0 = every pixel)");
     require(!motion_sparse || motion_blur_ksize <= 1 || motion_blur_ksize % 2 == 1, where, "motion_sparse",
             "needs an odd motion_blur_ksize (or 0/1: no blur)");

@@ -1043,6 +1043,39 @@ void test_motion_reduced() {
     Params bad;
     bad.motion_max_width = -1;
     check(throws_config_error([&bad] { bad.validate("test"); }), "motion_max_width must be >= 0");
+
+    // motion_small_stride = 2 (with motion_sparse, on a frame whose statistic takes every
+    // pixel): D pixel u is frame pixel 2u. A 1 px line that moves by 2 px keeps its full step
+    // at the sampled columns (motion_max_width's area reduction halves it), and the camera
+    // shift of 8 px still cancels through T scaled to the sampled pixels.
+    Params point_p, area_p = reduced_p;
+    point_p.motion_sparse = true;
+    point_p.motion_stats_samples = 0;
+    point_p.motion_small_stride = 2;
+    point_p.motion_threshold_sigmas = area_p.motion_threshold_sigmas = 0;
+    cv::Mat line_prev = cv::Mat::zeros(480, 640, CV_8U), line_cur = line_prev.clone();
+    line_prev.col(300).setTo(160);
+    line_cur.col(302).setTo(160);
+    MotionImage point(point_p, true), area(area_p, true);
+    point.update(line_cur, line_prev, cv::Matx33d::eye());
+    area.update(line_cur, line_prev, cv::Matx33d::eye());
+    check(point.image().cols == 320 && point.scale() == cv::Point2d(2, 2) && point.at(cv::Point2d(300, 50)) == 160.0 &&
+              point.at(cv::Point2d(302, 50)) == 160.0 && point.at(cv::Point2d(304, 50)) == 0.0 &&
+              area.at(cv::Point2d(300, 50)) == 80.0, "point reduction: a 1 px line keeps its full step (area: half)");
+    cv::Mat block_prev, block_cur, block_shifted = cv::Mat::zeros(480, 640, CV_8U);
+    block_frames(640, 480, block_prev, block_cur);
+    block_cur(cv::Rect(0, 0, 632, 480)).copyTo(block_shifted(cv::Rect(8, 0, 632, 480)));
+    MotionImage point_still(point_p, true);
+    point_still.update(block_shifted, block_cur, cv::Matx33d(1, 0, -8, 0, 1, 0, 0, 0, 1));
+    check(point_still.mean_in(Box{16, 0, 624, 480}) < 1.0, "point reduction cancels the camera's motion through T / 2");
+    bad = point_p;
+    bad.motion_max_width = 320;
+    check(throws_config_error([&bad] { bad.validate("test"); }), "motion_small_stride refuses motion_max_width");
+    Params sparse_off = point_p;
+    sparse_off.motion_sparse = false;
+    MotionImage full_without_sparse(sparse_off, true);
+    full_without_sparse.update(line_cur, line_prev, cv::Matx33d::eye());
+    check(full_without_sparse.image().cols == 640, "motion_small_stride only with motion_sparse");
 }
 
 // motion_sparse (ours, for speed): D only where it is read. On a textured scene seen by a
