@@ -56,10 +56,18 @@ TARGET_SPEEDUP = 3.0  # issue 10: ours >= 3x faster than the library at the same
 ORIGINAL_OVER_LIBRARY = (1.1, 1.5)
 # Our presets timed against the library: at 640x480 with its 500 features (original's own
 # config is kth.ini's 100), at 160x120 as each preset ships (kth and original: 100).
+# Entries are (preset, extra settings) or (label, preset, extra settings): the
+# reference_cpp_wavebench_fast_small adapter is the wavebench preset with one setting.
+FAST_SMALL = ("wavebench_fast_small", "wavebench", ("--set", "motion_small_stride=2"))
 COMPARED = {
     (640, 480): (("wavebench", ()), ("paper", ()), ("original", ("--set", "max_features=500"))),
-    (160, 120): (("kth", ()), ("wavebench", ()), ("paper", ()), ("original", ())),
+    (160, 120): (("kth", ()), ("wavebench", ()), FAST_SMALL, ("paper", ()), ("original", ())),
 }
+
+
+def labelled(presets) -> list[tuple]:
+    """(label, preset, extra) per entry; a (preset, extra) pair is labelled by its preset."""
+    return [(entry[0], *entry) if len(entry) == 2 else tuple(entry) for entry in presets]
 
 
 def run_detector(binary: Path, source: list[str], preset: str, extra=(), reference=False, clock="cpu") -> list[dict]:
@@ -106,11 +114,12 @@ def corner_budget(binary: Path, preset: str, extra, size: tuple[int, int]) -> in
 
 def interleaved_medians(binary: Path, source: list[str], presets, repeats: int, reference: bool) -> dict[str, float]:
     """Per preset: the median over `repeats` interleaved rounds of its mean CPU ms/frame."""
-    means = {name: [] for name, _ in presets}
+    entries = labelled(presets)
+    means = {label: [] for label, _, _ in entries}
     for _ in range(repeats):
-        for name, extra in presets:
-            means[name].append(stage_times(run_detector(binary, source, name, extra, reference))["total"].mean())
-    return {name: statistics.median(values) for name, values in means.items()}
+        for label, preset, extra in entries:
+            means[label].append(stage_times(run_detector(binary, source, preset, extra, reference))["total"].mean())
+    return {label: statistics.median(values) for label, values in means.items()}
 
 
 def print_comparison(binary: Path, label: str, source: list[str], size: tuple[int, int], repeats: int,
@@ -121,13 +130,13 @@ def print_comparison(binary: Path, label: str, source: list[str], size: tuple[in
     heading = f"library {library[0]:.2f} ms/frame with {library[1]} features" if library else "no library figure"
     print(f"\n{label} ({size[0]}x{size[1]}): {heading}; median of {repeats} interleaved runs, CPU time")
     low, high = ORIGINAL_OVER_LIBRARY
-    print(f"  {'preset':<12}{'features':>9}{'ms/frame':>10}{'library/ours':>14}{'ours/paper':>12}"
+    print(f"  {'preset':<22}{'features':>9}{'ms/frame':>10}{'library/ours':>14}{'ours/paper':>12}"
           f"{'original/ours':>15}{'library/ours via original':>27}")
-    for name, extra in presets:
-        speedup = f"{library[0] / medians[name]:.2f}x" if library else "-"
-        via = medians["original"] / medians[name]
-        print(f"  {name:<12}{corner_budget(binary, name, extra, size):>9}{medians[name]:>10.3f}{speedup:>14}"
-              f"{medians[name] / medians['paper']:>12.2f}{via:>14.2f}x{f'{low * via:.2f}-{high * via:.2f}x':>27}")
+    for label, preset, extra in labelled(presets):
+        speedup = f"{library[0] / medians[label]:.2f}x" if library else "-"
+        via = medians["original"] / medians[label]
+        print(f"  {label:<22}{corner_budget(binary, preset, extra, size):>9}{medians[label]:>10.3f}{speedup:>14}"
+              f"{medians[label] / medians['paper']:>12.2f}{via:>14.2f}x{f'{low * via:.2f}-{high * via:.2f}x':>27}")
     if library:
         print(f"  target: <= {library[0] / TARGET_SPEEDUP:.2f} ms/frame ({TARGET_SPEEDUP:g}x faster than the library's "
               f"figure, another day); from this run alone: original/ours >= {TARGET_SPEEDUP / low:.2f}x "
