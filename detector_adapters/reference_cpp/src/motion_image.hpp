@@ -8,8 +8,7 @@
 // motion_sparse (ours, for speed): D is a SparseMotion (sparse_motion.hpp), evaluated only
 // where at() and mean_in() read it, on frames whose threshold statistic is taken on a grid
 // sparser than every pixel; on smaller frames (stride 1) the whole diff is needed for the
-// statistic anyway, and D is the dense one above (reduced when motion_max_width asks; the
-// sparse D is always at the frame's resolution), or with motion_small_stride s > 1 the dense
+// statistic anyway, and D is the dense one above, or with motion_small_stride s > 1 the dense
 // D at every s-th pixel: pixel u of D is frame pixel s u (frame t-1 sampled there, frame t
 // warped straight to those points at full resolution), read at p / s.
 #pragma once

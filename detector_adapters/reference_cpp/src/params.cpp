@@ -154,6 +154,8 @@ void Params::validate(const string& where) const {
     require(motion_small_stride == 1 || motion_max_width == 0, where, "motion_small_stride",
             "needs motion_max_width = 0 (both reduce the dense D)");
     require(motion_stats_samples >= 0, where, "motion_stats_samples", "must be >= 0 (0 = every pixel)");
+    require(!motion_sparse || motion_max_width == 0, where, "motion_sparse",
+            "needs motion_max_width = 0 (motion_small_stride reduces the frames the sparse D does not serve)");
     require(!motion_sparse || motion_blur_ksize <= 1 || motion_blur_ksize % 2 == 1, where, "motion_sparse",
             "needs an odd motion_blur_ksize (or 0/1: no blur)");
     require(homography_ransac_px > 0, where, "homography_ransac_px", "must be > 0");

@@ -1083,8 +1083,7 @@ void test_motion_reduced() {
 // in any order) gives exactly the eagerly computed image (the reference path), frame after
 // frame; with the statistic over every pixel it is OpenCV's dense D to within one grey level
 // (its own rounding), and a stride-4 statistic moves the threshold by little. A frame whose
-// statistic needs every pixel keeps the dense D, reduced when motion_max_width asks, while
-// the sparse D ignores motion_max_width.
+// statistic needs every pixel keeps the dense D.
 void test_motion_sparse() {
     cv::RNG rng(11);
     cv::Mat texture(560, 720, CV_8U);
@@ -1110,15 +1109,6 @@ void test_motion_sparse() {
     strided_p.motion_stats_samples = 19200;  // every 4th pixel of 640x480
     MotionImage lazy(strided_p, true), eager(strided_p, false), dense(dense_p, true);
     MotionImage every_pixel(p, true);  // motion_sparse, but stride 1 on this frame: the dense D
-    Params strided_reduced_p = strided_p;
-    strided_reduced_p.motion_max_width = 320;
-    MotionImage strided_reduced(strided_reduced_p, true);
-    // A 160x120 corner of the same frames: stride 1 there, so the dense D at 1/2 (80 px wide).
-    Params small_p = p, small_dense_p = dense_p;
-    small_p.motion_max_width = small_dense_p.motion_max_width = 80;
-    MotionImage small_sparse(small_p, true), small_dense(small_dense_p, true);
-    const cv::Rect corner(0, 0, 160, 120);
-    bool reduced_only_when_dense = true;
     SparseMotion full_stats(p, true), strided(strided_p, false);
     bool lazy_equals_eager = true, near_dense = true, block_found = true, stride_close = true;
     bool dense_when_every_pixel = true;
@@ -1127,13 +1117,7 @@ void test_motion_sparse() {
     for (int k = 1; k <= 6; ++k) {
         const auto cur = view(k);
         const cv::Matx33d t_to_prev = prev.second.inv() * cur.second;  // frame k -> texture -> frame k-1
-        for (MotionImage* d : {&lazy, &eager, &dense, &every_pixel, &strided_reduced})
-            d->update(cur.first, prev.first, t_to_prev);
-        for (MotionImage* d : {&small_sparse, &small_dense}) d->update(cur.first(corner), prev.first(corner), t_to_prev);
-        reduced_only_when_dense = reduced_only_when_dense && small_sparse.image().cols == 80 &&
-                                  cv::countNonZero(small_sparse.image() != small_dense.image()) == 0 &&
-                                  cv::countNonZero(strided_reduced.image() != lazy.image()) == 0 &&
-                                  strided_reduced.scale() == cv::Point2d(1, 1);
+        for (MotionImage* d : {&lazy, &eager, &dense, &every_pixel}) d->update(cur.first, prev.first, t_to_prev);
         dense_when_every_pixel = dense_when_every_pixel && cv::countNonZero(every_pixel.image() != dense.image()) == 0;
         full_stats.update(cur.first, prev.first, t_to_prev);
         strided.update(cur.first, prev.first, t_to_prev);
@@ -1167,12 +1151,12 @@ void test_motion_sparse() {
     check(block_found, "sparse D: the moving block reads as motion");
     check(dense_when_every_pixel, "motion_sparse with every pixel's statistic: the dense D");
     check(stride_close, "stride-4 statistic: threshold within 5 % of every pixel's");
-    check(reduced_only_when_dense, "motion_max_width with motion_sparse: the dense D reduced, the sparse D not");
     check(SparseMotion::stats_stride(cv::Size(640, 480), 19200) == 4 &&
               SparseMotion::stats_stride(cv::Size(160, 120), 19200) == 1 &&
               SparseMotion::stats_stride(cv::Size(1280, 720), 19200) == 6 &&
               SparseMotion::stats_stride(cv::Size(640, 480), 0) == 1, "stats stride from the sample count");
     for (const auto& [key, set] : std::vector<std::pair<std::string, std::function<void(Params&)>>>{
+             {"motion_max_width", [](Params& q) { q.motion_max_width = 320; }},
              {"even blur", [](Params& q) { q.motion_blur_ksize = 4; }},
              {"negative samples", [](Params& q) { q.motion_stats_samples = -1; }}}) {
         Params bad = p;
