@@ -42,6 +42,9 @@ def resolve(text, seed=3, scene=SCENE):
     ("end_s: 2.0}", "end_s: -2.0}", 5, "actors[0].timeline[0].end_s", "a time in seconds"),
     ("speed_mps: 1.4", "speed_mps: 14", 9, "actors[1].action.speed_mps", "walking speed"),
     ("- id: 2", "- id: 1", 7, "actors[1].id", "used by another actor"),
+    ("rate_hz: 1.2}", "rate_hz: 1.2, style: kth}", 6, "actors[0].timeline[1].style", "must be one of overhead, raise_lower"),
+    ("speed_mps: 1.4}", "speed_mps: 1.4, style: raise_lower}", 9, "actors[1].action.style", "walk has one form only"),
+    ("rate_hz: 1.2}", "rate_hz: 2.0, style: raise_lower}", 6, "actors[0].timeline[1].rate_hz", "a rate in Hz for wave_both"),
 ])
 def test_bad_actors_name_file_line_and_key(old, new, line, key, words):
     assert old in GOOD
@@ -87,6 +90,26 @@ def test_wave_hand_trajectory_has_the_requested_rate():
     spec = np.abs(np.fft.rfft((x - x.mean()) * np.hanning(len(x)), 16 * len(x)))
     freq = np.fft.rfftfreq(16 * len(x), 1 / 30)[np.argmax(spec)]
     assert abs(freq - 1.7) / 1.7 < 0.02
+
+
+def test_raise_lower_wave_lifts_the_hands_over_the_head_then_rests_at_the_sides():
+    """wave_both's KTH form (0.5 Hz by default): up from the sides, the hands together over the
+    head, down again, then a rest for the last 29 % of the cycle; the truth still calls it wave_both."""
+    body = build_body({"gender": 0.5, "age": 0.5, "muscle": 0.5, "weight": 0.5}, 1.75)
+    actor = resolve("actors:\n  - position: [0, 0]\n    action: {name: wave_both, style: raise_lower, "
+                    "phase_deg: 0, variation: 0}\n")[0]
+    segment = actor["timeline"][0]
+    assert (segment["style"], segment["rate_hz"], segment["amplitude_deg"]) == ("raise_lower", 0.5, 153.0)
+    t = np.arange(0, 6.0, 1 / 30)
+    states = [actor_state(actor, ti) for ti in t]
+    assert {(s.action, s.gesture_active, s.gesture_rate_hz) for s in states} == {("wave_both", True, 0.5)}
+    fk = [solve_pose(body.bones, s.params)[2] for s in states]
+    above_head = np.array([min(f["head"]["hand_l"][2], f["head"]["hand_r"][2]) - f["tail"]["head"][2] for f in fk])
+    hanging = np.array([max(f["head"]["hand_l"][2], f["head"]["hand_r"][2]) < 1.0 for f in fk])
+    u = (t * 0.5) % 1.0
+    assert np.all(above_head[(u > 0.26) & (u < 0.40)] > 0)     # both hands over the head at the top
+    assert np.all(hanging[(u > 0.72) & (u < 0.98)])             # at rest by the sides
+    assert 0.3 < hanging.mean() < 0.55                         # the rest and the lift's low ends
 
 
 def test_walker_keeps_speed_and_stays_in_the_world():

@@ -7,7 +7,7 @@ left-right-left of the arms; for walk and run one stride = two steps).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Callable
 
 import numpy as np
@@ -15,6 +15,17 @@ import numpy as np
 from generator.humans.pose import SIDES, PoseParams, frontal_dir
 
 D = np.pi / 180.0
+
+
+@dataclass(frozen=True)
+class Style:
+    """Another form of an action: its own motion curve and defaults, the same label in the truth."""
+    name: str
+    rate_hz: float
+    rate_range: tuple
+    amplitude_deg: float
+    amplitude_range: tuple
+    pose: Callable
 
 
 @dataclass(frozen=True)
@@ -29,6 +40,19 @@ class Action:
     gesture: bool = False          # the signal: gesture_active in the ground truth
     speed_mps: float | None = None
     speed_range: tuple | None = None
+    default_style: str = ""        # the name of the form above, when the action has others
+    styles: tuple = ()             # the other forms (Style), chosen by a segment's `style`
+
+    def style_names(self) -> tuple:
+        return (self.default_style, *(s.name for s in self.styles)) if self.styles else ()
+
+    def styled(self, style: str | None) -> "Action":
+        """This action with the named style's curve and defaults (itself for None or the default)."""
+        for s in self.styles:
+            if s.name == style:
+                return replace(self, rate_hz=s.rate_hz, rate_range=s.rate_range, amplitude_deg=s.amplitude_deg,
+                               amplitude_range=s.amplitude_range, pose=s.pose)
+        return self
 
 
 def _other(side: str) -> str:
@@ -58,6 +82,40 @@ def pose_wave_both(phase, amp, hand, stride):
     for s in SIDES:
         p.upper_arm[s] = frontal_dir(s, 135 * D + amp * np.sin(phase), 0.15)
         p.fore_arm[s] = frontal_dir(s, 152 * D + 1.3 * amp * np.sin(phase - 0.3), 0.15)
+    return p
+
+
+# raise_lower's cycle, as shares of one period: measured on real KTH person15_handwaving (25 fps,
+# a 51-frame cycle): arms up from the sides in 12 frames, hands together over the head for 9,
+# down in 15, at rest for 15.
+RAISE, HOLD, LOWER = 0.24, 0.18, 0.29
+
+
+def _ease(x):
+    return 0.5 - 0.5 * np.cos(np.pi * x)
+
+
+def arm_lift(phase, amp):
+    """raise_lower's upper-arm elevation above hanging (rad) at a cycle phase (rad)."""
+    u = (phase / (2 * np.pi)) % 1.0
+    if u < RAISE:
+        return amp * _ease(u / RAISE)
+    if u < RAISE + HOLD:
+        return amp
+    if u < RAISE + HOLD + LOWER:
+        return amp * (1.0 - _ease((u - RAISE - HOLD) / LOWER))
+    return 0.0
+
+
+def pose_wave_raise_lower(phase, amp, hand, stride):
+    """Both arms raised sideways, straight, from the sides over the head, where the elbows bend
+    so that the hands meet above it; then lowered again and a rest (KTH's handwaving)."""
+    p = PoseParams(lean=0.0)
+    lift = arm_lift(phase, amp)
+    bend = 1.13 * (lift / amp) ** 4 if amp > 0 else 0.0  # 65 degrees at the top: hands ~6 cm over the head
+    for s in SIDES:
+        p.upper_arm[s] = frontal_dir(s, 0.12 + lift, 0.1)
+        p.fore_arm[s] = frontal_dir(s, 0.15 + lift + bend, 0.15)
     return p
 
 
@@ -144,7 +202,9 @@ def pose_clap(phase, amp, hand, stride):
 
 ACTIONS: dict[str, Action] = {a.name: a for a in (
     Action("stand", 0.25, (0.05, 1.0), 1.5, (0.0, 5.0), pose_stand),
-    Action("wave_both", 1.2, (0.3, 4.0), 30.0, (5.0, 50.0), pose_wave_both, gesture=True),
+    Action("wave_both", 1.2, (0.3, 4.0), 30.0, (5.0, 50.0), pose_wave_both, gesture=True,
+           default_style="overhead",
+           styles=(Style("raise_lower", 0.5, (0.2, 1.5), 153.0, (60.0, 165.0), pose_wave_raise_lower),)),
     Action("wave_one", 1.5, (0.3, 4.0), 25.0, (5.0, 50.0), pose_wave_one),
     Action("walk", 0.95, (0.6, 1.3), 1.0, (0.5, 1.5), pose_walk, moves=True,
            speed_mps=1.35, speed_range=(0.5, 2.2)),

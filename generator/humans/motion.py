@@ -62,7 +62,7 @@ def leg_length(actor: dict) -> float:
 
 
 def segment_pose(actor: dict, seg: dict, t: float) -> PoseParams:
-    action = ACTIONS[seg["action"]]
+    action = ACTIONS[seg["action"]].styled(seg.get("style"))
     phase, amp_mult = cycle_phase(seg, t)
     amplitude = action.amplitude_deg if seg.get("amplitude_deg") is None else seg["amplitude_deg"]
     amp = amplitude * D

@@ -30,7 +30,7 @@ from generator.presets import DURATION_S, WORLD_EXTENT_M
 from clipformat.yaml_loader import SpecDocument
 
 ACTOR_KEYS = {"id", "instance_id", "body", "position", "heading_deg", "path", "action", "timeline"}
-SEGMENT_KEYS = {"action", "start_s", "end_s", "rate_hz", "amplitude_deg", "phase_deg", "handedness",
+SEGMENT_KEYS = {"action", "style", "start_s", "end_s", "rate_hz", "amplitude_deg", "phase_deg", "handedness",
                 "speed_mps", "variation"}
 HANDEDNESS = ("right", "left")
 DEFAULT_VARIATION = 0.05
@@ -160,6 +160,12 @@ def _check_segment(c: _Checker, seg: dict, spath, duration: float) -> dict:
         c.fail(key_path, f"unknown action {name!r}; known actions: {', '.join(ACTIONS)}")
     action = ACTIONS[name]
     out: dict[str, Any] = {"action": name}
+    if "style" in seg:
+        if not action.styles:
+            c.fail(spath + ("style",), f"{name} has one form only; styles are for "
+                                       f"{', '.join(a for a in ACTIONS if ACTIONS[a].styles)}")
+        out["style"] = c.choice(seg["style"], spath + ("style",), action.style_names())
+        action = action.styled(out["style"])
     for key in ("start_s", "end_s"):
         if key in seg:
             out[key] = c.number(seg[key], spath + (key,), 0.0, MAX_TIME_S, "a time in seconds")
@@ -230,7 +236,7 @@ def _timeline(c: _Checker, actor: dict, path, duration: float, rng) -> list[dict
 
 def _complete_segment(seg: dict, rng: np.random.Generator) -> dict:
     """Fill defaults and draw the per-cycle variation (always the same number of draws)."""
-    action = ACTIONS[seg["action"]]
+    action = ACTIONS[seg["action"]].styled(seg.get("style"))
     out = dict(seg)
     if action.moves:
         out.setdefault("speed_mps", action.speed_mps)

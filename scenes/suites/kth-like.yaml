@@ -20,15 +20,29 @@ definitions:
     headwear: {kind: cap, colour: [0.9, 0.9, 0.2]}
   scale: &scale {flight: {mode: legs, a: [0.0, -13.0], b: [0.0, -9.0], speed_mps: 0.7, accel_mps2: 0.5, hover_s: 0.5}}
   light: &light {light: {preset: late_afternoon}, camera: {exposure_ev: -0.3}}
-  wave: &wave {id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90}
-  walk: &walk {id: 1, action: walk, path: [[-5.0, 0.5], [5.0, 0.5]]}     # out of the 3.8 m wide view and back, as KTH actors do
-  run: &run {id: 1, action: run, path: [[-8.0, 0.8], [8.0, 0.8]]}        # off screen ~2 s at each end
+  # KTH's handwaving: arms up from the sides, hands together over the head, down, a rest;
+  # one cycle per ~2 s (docs/realism.md, "The wave's tempo"), not the overhead swing
+  kth_wave: &kth_wave {name: wave_both, style: raise_lower}
+  # KTH's people are dark on a bright field (bases/kth.yaml, its exposure): the wave, walk and
+  # run actors dress dark; the clothes scenario (KTH's s3) puts on the light, striped outfit
+  dark: &dark {upper: {colour: [0.05, 0.05, 0.06], pattern: solid, length: long}, lower: {colour: [0.04, 0.04, 0.05], pattern: solid, length: long}}
+  wave: &wave {id: 1, action: *kth_wave, position: [0.0, 0.0], heading_deg: -90, body: *dark}
+  walk: &walk {id: 1, action: walk, path: [[-5.0, 0.5], [5.0, 0.5]], body: *dark}     # out of the 3.8 m wide view and back, as KTH actors do
+  run: &run {id: 1, action: run, path: [[-8.0, 0.8], [8.0, 0.8]], body: *dark}        # off screen ~2 s at each end
   speckled: &speckled {kind: stubble, detail: 2.0, contrast: 0.6}   # FAST-30 13-27 per background frame at seeds 2, 4 (person04_running_d1: 24; detail 1.0, contrast 0.4-0.7 gave 4-14)
-  actors: &actors                    # odd actors: the base's sparse ground; even: speckled
+  # Odd actors: the base's sparse ground at +0.7 EV; even: speckled (already bright at 0 EV).
+  # Real KTH people are dark on a bright field. Static-camera contrast (median |grey - the
+  # clip's per-pixel median| over the person's pixels): person01_walking_d1 90 on a background
+  # of grey 135, person04_running_d1 105 on 138, person15_handwaving 107 on 218. A walker in
+  # the dark outfit on the sparse ground gives 71 on 104 at 0 EV, 86 on 131 at +0.7 (FAST-30
+  # off the person 1 per frame, the walking clip's 1), 98 on 154 at +1.2; the speckled ground
+  # at +0.7 would reach grey 194-196 and FAST-30 46-64 (the running clip: 24).
+  # The actor axis comes before the scenario, so that the light scenario's exposure wins.
+  actors: &actors
     values:
-      "1": {seed: 1}
+      "1": {seed: 1, camera: {exposure_ev: 0.7}}
       "2": {seed: 2, world: {ground: *speckled}}
-      "3": {seed: 3}
+      "3": {seed: 3, camera: {exposure_ev: 0.7}}
       "4": {seed: 4, world: {ground: *speckled}}
 clips:
   - sweep:
@@ -37,36 +51,36 @@ clips:
       tags: {action: wave_both}
       overrides: {duration: 20.0, actors: [*wave]}
       axes:
+        actor: *actors
         scenario:
           values:
             plain: {}
             scale: *scale
-            clothes: {actors: [{id: 1, action: wave_both, position: [0.0, 0.0], heading_deg: -90, body: *clothes}]}
+            clothes: {actors: [{id: 1, action: *kth_wave, position: [0.0, 0.0], heading_deg: -90, body: *clothes}]}
             light: *light
-        actor: *actors
   - sweep:
       scene: bases/kth.yaml
       id: "kth-walk-{scenario}-a{actor}"
       tags: {action: walk}
       overrides: {duration: 20.0, actors: [*walk]}
       axes:
+        actor: *actors
         scenario:
           values:
             plain: {}
             scale: *scale
             clothes: {actors: [{id: 1, action: walk, path: [[-3.0, 0.5], [3.0, 0.5]], body: *clothes}]}
             light: *light
-        actor: *actors
   - sweep:
       scene: bases/kth.yaml
       id: "kth-run-{scenario}-a{actor}"
       tags: {action: run}
       overrides: {duration: 20.0, actors: [*run]}
       axes:
+        actor: *actors
         scenario:
           values:
             plain: {}
             scale: *scale
             clothes: {actors: [{id: 1, action: run, path: [[-4.0, 0.8], [4.0, 0.8]], body: *clothes}]}
             light: *light
-        actor: *actors
