@@ -174,6 +174,9 @@ SCHEMA: dict = {
         "samples": Field(INTEGER, min=1, max=4096, nullable=True, help="final: Cycles samples per pixel"),
         "denoise": Field(BOOLEAN, nullable=True),
         "max_bounces": Field(INTEGER, min=0, max=32, nullable=True),
+        "noise_per_frame": Field(BOOLEAN, True, help="final: Cycles' sampling noise drawn anew every frame; false: "
+                                 "the same pattern every frame, so a static camera's frames differ by the sensor's "
+                                 "noise only (docs/realism.md, \"KTH's people and noise\")"),
         "preview": Field(BOOLEAN, True, help="write preview.mp4"),
     },
 }

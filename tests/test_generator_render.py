@@ -84,6 +84,20 @@ def test_final_preset_is_deterministic_too(tiny, tmp_path):
     assert json.loads((a / "annotations.json").read_text())["num_frames"] == 2
 
 
+def test_render_noise_can_stay_put_on_a_static_camera(tmp_path):
+    """Cycles' 2-sample noise changes every frame by default; with `noise_per_frame: false` a
+    static view's frames are the same pixels (no sensor noise, nothing moving)."""
+    still = ("seed: 2\nduration: 0.14\ncamera: {resolution: [80, 60]}\nflight: {mode: hover}\n"
+             "world: {wind: {strength: 0.0}}\nshake: {level: none}\nsensor: {noise_sigma: 0.0}\nactors: []\n")
+    frames = {}
+    for per_frame in (True, False):
+        scene = tmp_path / f"still-{per_frame}.yaml"
+        scene.write_text(still + f"render: {{preview: false, noise_per_frame: {str(per_frame).lower()}}}\n")
+        frames[per_frame] = pixels(render_scene(scene, tmp_path / f"clip-{per_frame}", preset="final", frames=(0, 2)))
+    changed = {k: np.abs(v[1].astype(int) - v[0].astype(int)).mean() for k, v in frames.items()}
+    assert changed[True] > 0.1 and changed[False] == 0.0
+
+
 def test_interrupted_render_resumes_to_the_same_clip(tiny, tmp_path):
     """Ctrl-C after two frames: nothing looks finished; the re-run keeps those frames and ends
     with the frames an uninterrupted render gives (the tiny clip is this scene's first 4)."""

@@ -78,6 +78,32 @@ def test_immerkaer_uses_only_the_mask():
     assert metrics.immerkaer_sigma(image, left) == pytest.approx(3.0, rel=0.2)
 
 
+def _texture(rng, shape=(240, 320)):
+    return cv2.GaussianBlur(rng.uniform(0, 255, shape).astype(np.float32), (0, 0), 1.5) * 1.5 - 60
+
+
+def _noisy(image, rng, sigma):
+    return np.clip(image + rng.normal(0, sigma, image.shape), 0, 255).round().astype(np.uint8)
+
+
+@pytest.mark.parametrize("sigma", [1.0, 3.0])
+def test_temporal_noise_sees_what_changes_between_frames_only(sigma):
+    rng = np.random.default_rng(7)
+    texture = _texture(rng)
+    mask = np.ones(texture.shape, bool)
+    still = _noisy(texture, rng, 0.0)
+    assert metrics.temporal_noise(still, still, mask) == pytest.approx(0.0, abs=1e-6)
+    assert metrics.immerkaer_sigma(still, mask) > 0.3  # a single frame's estimate sees the texture
+    pair = _noisy(texture, rng, sigma), _noisy(texture, rng, sigma)
+    assert metrics.temporal_noise(*pair, mask) == pytest.approx(sigma, rel=0.12)
+    for dx, dy, bound in ((2.0, -1.0, 1.12), (2.0, -1.5, None)):  # the camera moved: registered first
+        moved = cv2.warpAffine(texture, np.float32([[1, 0, dx], [0, 1, dy]]), texture.shape[::-1],
+                               borderMode=cv2.BORDER_REFLECT)
+        measured = metrics.temporal_noise(_noisy(texture, rng, sigma), _noisy(moved, rng, sigma), mask)
+        # a whole-pixel shift resamples exactly; a sub-pixel one adds interpolation error (an upper bound)
+        assert sigma * 0.88 <= measured <= sigma * (bound or 1.12 + 0.6 / sigma)
+
+
 def test_blockiness_sees_jpeg_and_not_png():
     rng = np.random.default_rng(2)
     image = cv2.GaussianBlur(rng.integers(0, 255, (240, 320), dtype=np.uint8), (0, 0), 3)
@@ -284,6 +310,7 @@ def test_cli_end_to_end_on_a_clip_and_an_image_folder(tmp_path, capsys):
     assert real_r["ground"]["fast_per_frame"] == 0
     assert real_r["ground"]["noise_sigma_native"] == pytest.approx(4.0, rel=0.2)
     assert real_r["ground"]["noise_sigma"] == pytest.approx(2.0, rel=0.25)
+    assert real_r["ground"]["temporal_noise_native"] is None  # a folder of images: not known to be consecutive
     assert real_r["all"]["blockiness"] == pytest.approx(1.0, abs=0.05)
     assert sorted(p.name for p in (tmp_path / "ov").iterdir()) == ["01-handmade.png", "02-real.png"]
 
@@ -352,3 +379,4 @@ def test_a_video_source_with_per_frame_regions_by_index(tmp_path):
     people = result["regions"]["people"]
     assert (people["box_w_px"], people["box_h_px"]) == (40, 80)  # 320 px wide: scaled x2 to 640
     assert people["contrast"] == pytest.approx(70, abs=4) and people["standout_pct"] > 90
+    assert result["regions"]["ground"]["temporal_noise_native"] < 1.0  # flat frames; frame 14 has no next

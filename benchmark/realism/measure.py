@@ -12,9 +12,11 @@ AREA_360 = 640 * 360
 POG_HEIGHT_2160 = {"p10": 27, "median": 51, "p90": 131}  # PeopleOnGrass person heights at 3840x2160
 
 
-def measure_frame(bgr_native: np.ndarray, bgr: np.ndarray, regions: FrameRegions, seed: int = 0) -> dict:
+def measure_frame(bgr_native: np.ndarray, bgr: np.ndarray, regions: FrameRegions, seed: int = 0,
+                  next_native: np.ndarray | None = None) -> dict:
     """Raw per-frame numbers: per region area, FAST count, Canny edge pixels, edge widths; noise
-    on open ground; blockiness of the whole frame; one record per person."""
+    on open ground (with `next_native`, the following frame, also the temporal noise there);
+    blockiness of the whole frame; one record per person."""
     grey = cv2.cvtColor(bgr, cv2.COLOR_BGR2GRAY)
     grey_native = cv2.cvtColor(bgr_native, cv2.COLOR_BGR2GRAY)
     points, edges = m.fast_points(grey), m.canny(grey)
@@ -33,6 +35,9 @@ def measure_frame(bgr_native: np.ndarray, bgr: np.ndarray, regions: FrameRegions
             native_mask = cv2.resize(mask.astype(np.uint8), (grey_native.shape[1], grey_native.shape[0]),
                                      interpolation=cv2.INTER_NEAREST).astype(bool)
             rec["noise_native"] = m.immerkaer_sigma(grey_native, native_mask)
+            if next_native is not None:
+                next_grey = cv2.cvtColor(next_native, cv2.COLOR_BGR2GRAY)
+                rec["temporal_noise_native"] = m.temporal_noise(grey_native, next_grey, native_mask)
             rec["grey_mean"] = float(grey[mask].mean())
             rec["grey_std"] = float(grey[mask].std())
         out[name] = rec
@@ -81,6 +86,7 @@ def aggregate(frames: list) -> dict:
         if name == "ground":
             s["noise_sigma"] = _median(r["noise"] for r in recs)
             s["noise_sigma_native"] = _median(r["noise_native"] for r in recs)
+            s["temporal_noise_native"] = _median(r.get("temporal_noise_native") for r in recs)
             s["grey_mean"] = float(np.mean([r["grey_mean"] for r in recs]))
             s["grey_std"] = float(np.mean([r["grey_std"] for r in recs]))
         stats[name] = s
@@ -111,7 +117,8 @@ def measure_source(source: Source, frames: int, overlay_path=None) -> dict:
         if overlay_path is not None and not measured:
             overlay_path.parent.mkdir(parents=True, exist_ok=True)
             cv2.imwrite(str(overlay_path), overlay(bgr, regions))
-        measured.append(measure_frame(native, bgr, regions, seed=index))
+        following = source.read(index + 1) if source.consecutive and index + 1 < source.num_frames else None
+        measured.append(measure_frame(native, bgr, regions, seed=index, next_native=following))
     common_h = round(native_shape[0] * 640 / native_shape[1])
     return {"name": source.name, "kind": source.kind, "path": str(source.path),
             "regions_file": source.regions_file.path if source.regions_file else None,

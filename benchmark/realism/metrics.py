@@ -91,6 +91,70 @@ def immerkaer_sigma(grey: np.ndarray, mask: np.ndarray) -> float | None:
     return float(math.sqrt(math.pi / 2) / 6 * np.abs(response[inner]).mean())
 
 
+REGISTER_CORNERS, REGISTER_MIN_MATCHES, REGISTER_RANSAC_PX = 400, 10, 1.0
+TRIM_KEEP = 0.95
+_Z = 1.959964  # the unit Gaussian's 97.5 % point: |x| <= _Z holds 95 % of it
+TRIMMED_ABS_DEV = math.sqrt(2 / math.pi) * (1 - math.exp(-_Z * _Z / 2)) / TRIM_KEEP  # E[|x| : |x| <= _Z]
+
+
+def homography_to_next(grey: np.ndarray, grey_next: np.ndarray) -> np.ndarray:
+    """The homography from this frame's pixels to the next frame's (8-bit grey frames).
+
+    Fitted by RANSAC (1 px) to Shi-Tomasi corners of this frame tracked by pyramidal LK;
+    None when fewer than 10 corners track (a bare view: nothing to register against).
+    """
+    corners = cv2.goodFeaturesToTrack(grey, REGISTER_CORNERS, 0.01, 8)
+    if corners is None or len(corners) < REGISTER_MIN_MATCHES:
+        return None
+    moved, status, _ = cv2.calcOpticalFlowPyrLK(grey, grey_next, corners, None)
+    ok = status.ravel() == 1
+    if ok.sum() < REGISTER_MIN_MATCHES:
+        return None
+    fitted, _ = cv2.findHomography(corners[ok], moved[ok], cv2.RANSAC, REGISTER_RANSAC_PX)
+    return fitted
+
+
+def _robust_sigma(values: np.ndarray) -> float:
+    """sigma of the bulk of `values`: the mean |v - median| over the TRIM_KEEP nearest the
+    median, over that mean for a unit Gaussian so trimmed."""
+    deviation = np.abs(values - np.median(values))
+    kept = deviation[deviation <= np.quantile(deviation, TRIM_KEEP)]
+    return float(kept.mean() / TRIMMED_ABS_DEV)
+
+
+def _difference_sigma(grey: np.ndarray, grey_next: np.ndarray, mask: np.ndarray, H) -> float | None:
+    h, w = grey.shape
+    if H is None:
+        resampled, valid = grey_next.astype(np.float32), np.ones((h, w), bool)
+    else:
+        flags = cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP
+        resampled = cv2.warpPerspective(grey_next.astype(np.float32), H, (w, h), flags=flags)
+        valid = cv2.warpPerspective(np.full((h, w), 255, np.uint8), H, (w, h),
+                                    flags=cv2.INTER_NEAREST | cv2.WARP_INVERSE_MAP) == 255
+    use = mask & valid
+    if use.sum() < 100:
+        return None
+    return _robust_sigma(resampled[use] - grey[use].astype(np.float32))
+
+
+def temporal_noise(grey: np.ndarray, grey_next: np.ndarray, mask: np.ndarray) -> float | None:
+    """Noise that changes from one frame to the next, in grey levels (docs/realism.md).
+
+    d = (next frame registered onto this one) - (this frame) over `mask`; the mean of
+    |d - median d| over the 95 % of pixels nearest the median, divided by that mean's value
+    for a unit Gaussian so trimmed (TRIMMED_ABS_DEV), and by sqrt 2 (d carries two frames'
+    noise). Registered twice, with the identity (a static camera) and with a homography fitted
+    to tracked corners (a moving one, `homography_to_next`); the smaller of the two is reported, as a
+    registration error only adds to d. Continuous on 8-bit data, unlike the MAD. Static fine
+    texture cancels, unlike Immerkaer's single-frame estimate; what moves (people, swaying
+    leaves, a residual misregistration) is mostly in the trimmed 5 %, and adds to it when it
+    covers more of the mask: an upper bound of the sensor's noise.
+    """
+    sigmas = [v for v in (_difference_sigma(grey, grey_next, mask, H) for H in (None, homography_to_next(grey, grey_next)))
+              if v is not None]
+    return min(sigmas) / math.sqrt(2) if sigmas else None
+
+
 def blockiness(grey: np.ndarray) -> float | None:
     """JPEG 8x8 blockiness at native resolution: the mean |grey step| across the 8-px block
     boundaries (between columns 8k-1 and 8k, and the same for rows) over the mean |grey step|

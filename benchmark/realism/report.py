@@ -24,6 +24,7 @@ EXTRA_ROWS = {
     "all": [("blockiness", "JPEG blockiness (native, 1 = none)", "{:.3f}")],
     "ground": [("noise_sigma", "noise sigma (Immerkaer), 640 px", "{:.2f}"),
                ("noise_sigma_native", "noise sigma (Immerkaer), native", "{:.2f}"),
+               ("temporal_noise_native", "temporal noise (frame to frame), native", "{:.2f}"),
                ("grey_mean", "grey mean", "{:.0f}"),
                ("grey_std", "grey std", "{:.1f}")],
     "people": [("count_per_frame", "people / frame", "{:.2f}"),

@@ -33,6 +33,7 @@ def to_common(image: np.ndarray, interpolation=cv2.INTER_AREA) -> tuple[np.ndarr
 
 class Source:
     kind = "?"
+    consecutive = False  # frame i + 1 follows frame i in time (temporal noise is measured)
 
     def __init__(self, path: Path, regions_file: RegionsFile | None):
         self.path, self.regions_file = path, regions_file
@@ -100,6 +101,7 @@ class ImageSource(Source):
 
 class VideoSource(Source):
     kind = "video"
+    consecutive = True
 
     def __init__(self, path: Path, regions_file):
         super().__init__(path, regions_file)
@@ -131,6 +133,7 @@ class VideoSource(Source):
 class ClipSource(Source):
     """A rendered clip (docs/dataset-format.md): regions from the instance ids in exr/."""
     kind = "clip"
+    consecutive = True
 
     def __init__(self, path: Path, regions_file):
         super().__init__(path, regions_file)

@@ -46,7 +46,8 @@ def _common(scene: bpy.types.Scene, width: int, height: int, exr_path: Path) -> 
     scene.view_settings.gamma = 1.0
 
 
-def _cycles(scene: bpy.types.Scene, samples: int, denoise: bool, bounces: int, seed: int) -> None:
+def _cycles(scene: bpy.types.Scene, samples: int, denoise: bool, bounces: int, seed: int,
+            noise_per_frame: bool) -> None:
     scene.render.engine = "CYCLES"
     c = scene.cycles
     c.device = "CPU"
@@ -59,7 +60,7 @@ def _cycles(scene: bpy.types.Scene, samples: int, denoise: bool, bounces: int, s
     c.caustics_reflective = c.caustics_refractive = False
     c.use_light_tree = False
     c.seed = seed
-    c.use_animated_seed = True                     # a different (still deterministic) noise per frame
+    c.use_animated_seed = noise_per_frame  # true: a different (still deterministic) noise per frame
     scene.render.use_persistent_data = True
 
 
@@ -108,7 +109,8 @@ class Renderer:
         self.colour_exr, self.gt_exr = scratch / "colour.exr", scratch / "gt.exr"
         _common(scene, width, height, self.colour_exr)
         if render["engine"] == "cycles":
-            _cycles(scene, render["samples"], render["denoise"], render["max_bounces"], spec["seed"])
+            _cycles(scene, render["samples"], render["denoise"], render["max_bounces"], spec["seed"],
+                    render["noise_per_frame"])
             self.gain = np.ones(3, np.float32)
         else:
             _workbench(scene, render["antialiasing"])
@@ -126,7 +128,7 @@ class Renderer:
         gt.camera = scene.camera
         gt.world = bpy.data.worlds.new("black")
         _common(gt, width, height, self.gt_exr)
-        _cycles(gt, 1, False, 0, self.spec["seed"])
+        _cycles(gt, 1, False, 0, self.spec["seed"], noise_per_frame=True)
         gt.cycles.filter_width = 0.01
         layer = gt.view_layers[0]
         layer.use_pass_combined = True

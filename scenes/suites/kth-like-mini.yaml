@@ -1,7 +1,7 @@
 # KTH analogue, mini: 2 actors (sparse and speckled ground, bases/kth.yaml) x 4 scenarios x
 # wave, walk, run = 24 clips of 20 s (KTH clips are ~20 s: person15_handwaving is 23 s).
 # KTH (paper Sec. IV-A): static camera, homogeneous background, 160x120 at 25 fps, four
-# scenarios: plain (s1), scale change (s2: here the camera moves between 13 and 9 m from
+# scenarios: plain (s1), scale change (s2: here the camera moves between 10 and 7.5 m from
 # the person), other clothes (s3), light change (s4). An "actor" is a seed: it draws the
 # person's body and outfit.
 name: kth-like-mini
@@ -14,7 +14,7 @@ definitions:
     upper: {colour: [0.75, 0.12, 0.1], pattern: stripes, colour2: [0.95, 0.95, 0.9], length: long}
     lower: {colour: [0.12, 0.12, 0.3], length: long}
     headwear: {kind: cap, colour: [0.9, 0.9, 0.2]}
-  scale: &scale {flight: {mode: legs, a: [0.0, -13.0], b: [0.0, -9.0], speed_mps: 0.7, accel_mps2: 0.5, hover_s: 0.5}}
+  scale: &scale {flight: {mode: legs, a: [0.0, -10.0], b: [0.0, -7.5], speed_mps: 0.7, accel_mps2: 0.5, hover_s: 0.5}}
   light: &light {light: {preset: late_afternoon}, camera: {exposure_ev: -0.3}}
   # KTH's handwaving: arms up from the sides, hands together over the head, down, a rest;
   # one cycle per ~2 s (docs/realism.md, "The wave's tempo"), not the overhead swing
@@ -23,7 +23,7 @@ definitions:
   # run actors dress dark; the clothes scenario (KTH's s3) puts on the light, striped outfit
   dark: &dark {upper: {colour: [0.05, 0.05, 0.06], pattern: solid, length: long}, lower: {colour: [0.04, 0.04, 0.05], pattern: solid, length: long}}
   wave: &wave {id: 1, action: *kth_wave, position: [0.0, 0.0], heading_deg: -90, body: *dark}
-  walk: &walk {id: 1, action: walk, path: [[-5.0, 0.5], [5.0, 0.5]], body: *dark}     # out of the 3.8 m wide view and back, as KTH actors do
+  walk: &walk {id: 1, action: walk, path: [[-5.0, 0.5], [5.0, 0.5]], body: *dark}     # out of the 3.4 m wide view and back, as KTH actors do
   run: &run {id: 1, action: run, path: [[-8.0, 0.8], [8.0, 0.8]], body: *dark}        # off screen ~2 s at each end
   speckled: &speckled {kind: stubble, detail: 2.0, contrast: 0.6}   # FAST-30 13-27 per background frame at seeds 2, 4 (person04_running_d1: 24; detail 1.0, contrast 0.4-0.7 gave 4-14)
   # Odd actors: the base's sparse ground at +0.7 EV; even: speckled (already bright at 0 EV).
