@@ -9,9 +9,11 @@ import pytest
 import yaml
 
 from generator.humans.actions import ACTIONS
-from generator.humans.mesh import build_body
+from generator.humans.body import macros_of, resolve_body
+from generator.humans.mesh import build_body, dressed, vertex_normals
 from generator.humans.motion import actor_state
 from generator.humans.pose import solve_pose
+from generator.humans.regions import dominant_bones, garment_offsets
 from generator.humans.spec import resolve_actors
 from clipformat.yaml_loader import SpecError, parse_yaml_text
 
@@ -69,6 +71,49 @@ def test_resolution_is_seeded_complete_and_idempotent():
     assert walker["timeline"][0]["rate_hz"] == pytest.approx(0.97)
 
 
+def test_a_garment_thickness_out_of_range_names_its_key():
+    thick = GOOD.replace("    position: [0.0, 1.0]\n", "    position: [0.0, 1.0]\n    body: {upper: {thickness_cm: 9}}\n")
+    with pytest.raises(SpecError) as err:
+        resolve(thick)
+    assert str(err.value).startswith("scene.yaml:4: key 'actors[0].body.upper.thickness_cm'"), str(err.value)
+    assert "a thickness in centimetres between 0 and 8" in str(err.value)
+
+
+def test_a_garment_thickness_leaves_the_seeded_draws_alone():
+    plain, thick = (resolve(GOOD.replace("    position: [0.0, 1.0]\n", f"    position: [0.0, 1.0]\n{extra}"))
+                    for extra in ("", "    body: {upper: {thickness_cm: 2.5}}\n"))
+    assert plain[0]["body"]["upper"].pop("thickness_cm") == 0.0
+    assert thick[0]["body"]["upper"].pop("thickness_cm") == 2.5
+    assert plain == thick
+
+
+def test_vertex_normals_of_a_cube_point_out_through_its_corners():
+    corners = np.array([[x, y, z] for x in (0, 1) for y in (0, 1) for z in (0, 1)], float)
+    faces = [[0, 1, 3, 2], [4, 6, 7, 5], [0, 4, 5, 1], [2, 3, 7, 6], [0, 2, 6, 4], [1, 5, 7, 3]]  # outward CCW
+    normals = vertex_normals(corners, faces)
+    assert np.allclose(normals, (corners - 0.5) / np.linalg.norm(corners - 0.5, axis=1, keepdims=True))
+
+
+def test_clothes_stand_off_the_skin_by_their_thickness():
+    look = resolve_body({"upper": {"length": "long", "thickness_cm": 3.0}, "lower": {"thickness_cm": 1.0}},
+                        np.random.default_rng(1))
+    body = build_body(macros_of(look), look["height_m"])
+    worn = dressed(body, garment_offsets(body, look)).vertices
+    bones = dominant_bones(body.weights, len(body.vertices))
+
+    def radius(points, bone):  # distance from the bone's axis, m
+        head, tail = (np.asarray(body.bones[bone][k]) for k in ("head", "tail"))
+        axis = (tail - head) / np.linalg.norm(tail - head)
+        rel = points - head
+        return np.median(np.linalg.norm(rel - np.outer(rel @ axis, axis), axis=1))
+
+    for bone, thickness in (("upperarm_l", 0.03), ("lowerarm_r", 0.03), ("thigh_l", 0.01)):
+        on = [i for i, b in enumerate(bones) if b == bone]
+        assert radius(worn[on], bone) - radius(body.vertices[on], bone) == pytest.approx(thickness, rel=0.15)
+    skin = [i for i, b in enumerate(bones) if b.startswith(("hand", "head"))]
+    assert np.array_equal(worn[skin], body.vertices[skin])
+
+
 def test_every_action_poses_a_body_with_feet_on_the_ground():
     body = build_body({"gender": 0.5, "age": 0.5, "muscle": 0.5, "weight": 0.5}, 1.75)
     for name in ACTIONS:
@@ -92,24 +137,27 @@ def test_wave_hand_trajectory_has_the_requested_rate():
     assert abs(freq - 1.7) / 1.7 < 0.02
 
 
-def test_raise_lower_wave_lifts_the_hands_over_the_head_then_rests_at_the_sides():
-    """wave_both's KTH form (0.5 Hz by default): up from the sides, the hands together over the
-    head, down again, then a rest for the last 29 % of the cycle; the truth still calls it wave_both."""
+def test_raise_lower_wave_lifts_the_hands_over_the_head_and_keeps_moving():
+    """wave_both's KTH form (0.5 Hz by default): up from the sides in half a cycle, the hands
+    together over the head at the top, down in the other half; still only at the turns, as the
+    real clip's motion image (empty in 9 of 238 frames); the truth still calls it wave_both."""
     body = build_body({"gender": 0.5, "age": 0.5, "muscle": 0.5, "weight": 0.5}, 1.75)
     actor = resolve("actors:\n  - position: [0, 0]\n    action: {name: wave_both, style: raise_lower, "
                     "phase_deg: 0, variation: 0}\n")[0]
     segment = actor["timeline"][0]
     assert (segment["style"], segment["rate_hz"], segment["amplitude_deg"]) == ("raise_lower", 0.5, 153.0)
-    t = np.arange(0, 6.0, 1 / 30)
+    t = np.arange(0, 6.0, 1 / 25)
     states = [actor_state(actor, ti) for ti in t]
     assert {(s.action, s.gesture_active, s.gesture_rate_hz) for s in states} == {("wave_both", True, 0.5)}
     fk = [solve_pose(body.bones, s.params)[2] for s in states]
     above_head = np.array([min(f["head"]["hand_l"][2], f["head"]["hand_r"][2]) - f["tail"]["head"][2] for f in fk])
     hanging = np.array([max(f["head"]["hand_l"][2], f["head"]["hand_r"][2]) < 1.0 for f in fk])
     u = (t * 0.5) % 1.0
-    assert np.all(above_head[(u > 0.26) & (u < 0.40)] > 0)     # both hands over the head at the top
-    assert np.all(hanging[(u > 0.72) & (u < 0.98)])             # at rest by the sides
-    assert 0.3 < hanging.mean() < 0.55                         # the rest and the lift's low ends
+    assert np.all(above_head[(u > 0.4) & (u < 0.6)] > 0)       # both hands over the head at the top
+    assert np.all(hanging[(u < 0.08) | (u > 0.92)])             # by the sides at the bottom
+    assert not hanging[(u > 0.2) & (u < 0.8)].any()
+    step = np.linalg.norm(np.diff([f["head"]["hand_l"] for f in fk], axis=0), axis=1)
+    assert (step < 0.1 * step.max()).mean() < 0.1               # nearly still in under 10 % of the frames
 
 
 def test_walker_keeps_speed_and_stays_in_the_world():

@@ -16,9 +16,10 @@ from mathutils import Matrix
 
 from generator.blender.people_look import assign_materials
 from generator.humans.body import macros_of
-from generator.humans.mesh import build_body
+from generator.humans.mesh import build_body, dressed
 from generator.humans.motion import actor_state
 from generator.humans.pose import DRIVEN_BONES, solve_pose
+from generator.humans.regions import garment_offsets
 from generator.humans.truth import instance_pixels, person_truth
 
 UPPER_BONES = ("spine_02", "spine_03", "neck_01", "head", "clavicle", "upperarm", "lowerarm", "hand",
@@ -38,6 +39,7 @@ class Person:
     def __init__(self, actor: dict, collection):
         self.actor = actor
         body = build_body(macros_of(actor["body"]), actor["body"]["height_m"])
+        body = dressed(body, garment_offsets(body, actor["body"]))
         self.bones_rest = body.bones
         name = f"person_{actor['id']:03d}"
         self.armature = _make_armature(name, body, collection)

@@ -85,10 +85,14 @@ def pose_wave_both(phase, amp, hand, stride):
     return p
 
 
-# raise_lower's cycle, as shares of one period: measured on real KTH person15_handwaving (25 fps,
-# a 51-frame cycle): arms up from the sides in 12 frames, hands together over the head for 9,
-# down in 15, at rest for 15.
-RAISE, HOLD, LOWER = 0.24, 0.18, 0.29
+# raise_lower's cycle, as shares of one period (the rest is at the sides). Real KTH
+# person15_handwaving (25 fps, a 51-frame cycle) moves almost all the time: its dense-flow
+# motion mask is empty in 9 of 238 frames, in runs of 1-2 at the top and the bottom of each
+# cycle (docs/realism.md, "KTH's people and noise"); a strip of every 3rd frame had read the
+# slow ends as a 9-frame hold and a 15-frame rest (session 17's 24 / 18 / 29 %, which left
+# the arms still for 47 % of the cycle). So up in half a cycle and down in the other half,
+# eased: still only at the turns.
+RAISE, HOLD, LOWER = 0.5, 0.0, 0.5
 
 
 def _ease(x):
@@ -109,7 +113,7 @@ def arm_lift(phase, amp):
 
 def pose_wave_raise_lower(phase, amp, hand, stride):
     """Both arms raised sideways, straight, from the sides over the head, where the elbows bend
-    so that the hands meet above it; then lowered again and a rest (KTH's handwaving)."""
+    so that the hands meet above it; then lowered again (KTH's handwaving)."""
     p = PoseParams(lean=0.0)
     lift = arm_lift(phase, amp)
     bend = 1.13 * (lift / amp) ** 4 if amp > 0 else 0.0  # 65 degrees at the top: hands ~6 cm over the head

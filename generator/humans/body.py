@@ -26,7 +26,8 @@ HEIGHT_RANGE = (1.40, 2.10)
 AGE_RANGE = (16.0, 80.0)
 BODY_KEYS = {"sex", "height_m", "age_years", "muscle", "weight", "skin_tone", "upper", "lower",
              "hair", "headwear"}
-GARMENT_KEYS = {"colour", "pattern", "colour2", "length"}
+GARMENT_KEYS = {"colour", "pattern", "colour2", "length", "thickness_cm"}
+THICKNESS_RANGE_CM = (0.0, 8.0)  # how far a garment stands off the skin (0: painted on)
 LENGTHS = ("long", "short")
 
 
@@ -48,6 +49,7 @@ def _garment(given: dict, rng: np.random.Generator) -> dict:
     out["colour2"] = given.get("colour2") or _colour(rng, CLOTHING_PALETTE)
     length = str(LENGTHS[int(rng.random() < 0.3)])
     out["length"] = given.get("length") or length
+    out["thickness_cm"] = float(given.get("thickness_cm", 0.0))  # not drawn: the draws above keep their order
     return out
 
 

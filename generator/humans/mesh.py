@@ -156,3 +156,28 @@ def build_body(macros: dict, height_m: float, root: str | None = None) -> BodyMo
     weights = {bone: [[int(v), float(w)] for v, w in pairs if v < n_body]
                for bone, pairs in rig_weights(root).items()}
     return BodyModel(full[:n_body].copy(), base.polygons, bones, weights, float(height_m))
+
+
+def vertex_normals(vertices: np.ndarray, polygons: list[list[int]]) -> np.ndarray:
+    """Unit outward normal per vertex: the sum of the area vectors of the polygons it is a
+    corner of (a polygon's: the sum over the triangles fanned from its first corner; corners
+    counter-clockwise seen from outside), normalised; zero for a vertex no polygon uses."""
+    sums = np.zeros((len(vertices), 3))
+    by_size: dict[int, list] = {}
+    for poly in polygons:
+        by_size.setdefault(len(poly), []).append(poly)
+    for size, group in by_size.items():
+        idx = np.asarray(group)
+        area = sum(np.cross(vertices[idx[:, k]] - vertices[idx[:, 0]], vertices[idx[:, k + 1]] - vertices[idx[:, 0]])
+                   for k in range(1, size - 1)) / 2
+        for j in range(size):
+            np.add.at(sums, idx[:, j], area)
+    length = np.linalg.norm(sums, axis=1, keepdims=True)
+    return np.divide(sums, length, out=np.zeros_like(sums), where=length > 0)
+
+
+def dressed(body: BodyModel, offsets_m: np.ndarray) -> BodyModel:
+    """The body with each vertex moved `offsets_m[i]` metres along its outward normal (clothes
+    that stand off the skin); the rig, weights and polygons are the body's."""
+    moved = body.vertices + vertex_normals(body.vertices, body.polygons) * np.asarray(offsets_m)[:, None]
+    return BodyModel(moved, body.polygons, body.bones, body.weights, body.height_m)

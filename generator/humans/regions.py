@@ -69,3 +69,12 @@ def face_regions(vertex_region: np.ndarray, polygons: list[list[int]]) -> np.nda
     counts = (regions[:, :, None] == regions[:, None, :]).sum(axis=2)
     best = np.argmax(counts, axis=1)
     return regions[np.arange(len(polygons)), best]
+
+
+def garment_offsets(body, look: dict) -> np.ndarray:
+    """Per vertex, how far its garment stands off the skin, in metres (0 off the garments)."""
+    region = vertex_regions(body, look)
+    offsets = np.zeros(len(region))
+    for name in ("upper", "lower"):
+        offsets[region == REGIONS.index(name)] = look[name].get("thickness_cm", 0.0) / 100.0
+    return offsets

@@ -24,8 +24,8 @@ from typing import Any
 import numpy as np
 
 from generator.humans.actions import ACTIONS, gait_rate_hz
-from generator.humans.body import (AGE_RANGE, BODY_KEYS, GARMENT_KEYS, HAIR_STYLES, HEADWEAR,
-                                   HEIGHT_RANGE, LENGTHS, PATTERNS, SEXES, resolve_body)
+from generator.humans.body import (AGE_RANGE, BODY_KEYS, GARMENT_KEYS, HAIR_STYLES, HEADWEAR, HEIGHT_RANGE,
+                                   LENGTHS, PATTERNS, SEXES, THICKNESS_RANGE_CM, resolve_body)
 from generator.presets import DURATION_S, WORLD_EXTENT_M
 from clipformat.yaml_loader import SpecDocument
 
@@ -125,6 +125,9 @@ def _check_garment(c: _Checker, garment, path) -> None:
         c.choice(garment["pattern"], path + ("pattern",), PATTERNS)
     if "length" in garment:
         c.choice(garment["length"], path + ("length",), LENGTHS)
+    if "thickness_cm" in garment:
+        c.number(garment["thickness_cm"], path + ("thickness_cm",), *THICKNESS_RANGE_CM,
+                 what="a thickness in centimetres")
 
 
 def _check_kind_and_colour(c: _Checker, value, path, kind: str, options) -> None:

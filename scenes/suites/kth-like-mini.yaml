@@ -11,8 +11,8 @@ paper: {table: "II, III", dataset: KTH, clips_per_action: 100, detection_rate: 0
         fdr_wave: 0.0, miss_rate: 0.22, fdr_walk: 0.13, fdr_run: 0.0}
 definitions:
   clothes: &clothes
-    upper: {colour: [0.75, 0.12, 0.1], pattern: stripes, colour2: [0.95, 0.95, 0.9], length: long}
-    lower: {colour: [0.12, 0.12, 0.3], length: long}
+    upper: {colour: [0.75, 0.12, 0.1], pattern: stripes, colour2: [0.95, 0.95, 0.9], length: long, thickness_cm: 2.0}
+    lower: {colour: [0.12, 0.12, 0.3], length: long, thickness_cm: 1.0}
     headwear: {kind: cap, colour: [0.9, 0.9, 0.2]}
   scale: &scale {flight: {mode: legs, a: [0.0, -10.0], b: [0.0, -7.5], speed_mps: 0.7, accel_mps2: 0.5, hover_s: 0.5}}
   light: &light {light: {preset: late_afternoon}, camera: {exposure_ev: -0.3}}
@@ -21,7 +21,10 @@ definitions:
   kth_wave: &kth_wave {name: wave_both, style: raise_lower}
   # KTH's people are dark on a bright field (bases/kth.yaml, its exposure): the wave, walk and
   # run actors dress dark; the clothes scenario (KTH's s3) puts on the light, striped outfit
-  dark: &dark {upper: {colour: [0.05, 0.05, 0.06], pattern: solid, length: long}, lower: {colour: [0.04, 0.04, 0.05], pattern: solid, length: long}}
+  # KTH's people wear coats and jackets: real person15's forearms are 4 px thick at 160x120,
+  # ours 2 with clothes painted on the skin; 2 cm of coat and 1 cm of trousers give 4.0-4.3
+  # (docs/realism.md, "KTH's people and noise"); both outfits wear them
+  dark: &dark {upper: {colour: [0.05, 0.05, 0.06], pattern: solid, length: long, thickness_cm: 2.0}, lower: {colour: [0.04, 0.04, 0.05], pattern: solid, length: long, thickness_cm: 1.0}}
   wave: &wave {id: 1, action: *kth_wave, position: [0.0, 0.0], heading_deg: -90, body: *dark}
   walk: &walk {id: 1, action: walk, path: [[-5.0, 0.5], [5.0, 0.5]], body: *dark}     # out of the 3.4 m wide view and back, as KTH actors do
   run: &run {id: 1, action: run, path: [[-8.0, 0.8], [8.0, 0.8]], body: *dark}        # off screen ~2 s at each end
