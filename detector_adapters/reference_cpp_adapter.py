@@ -122,7 +122,7 @@ class ReferenceCppOriginal(_ReferenceCpp):
 class ReferenceCppWavebench(_ReferenceCpp):
     name = "reference_cpp_wavebench"
     preset = "wavebench"
-    version = "12"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 38,500 px of frame up unchanged); 8: LK window 9 on 2 levels, RANSAC homography at 2 px (speed); 9: D only where it is read, its threshold from every 4th pixel (speed); 10: our own RANSAC with a least-squares refit, 5.2 corners per 1000 px (100 on 160x120; unchanged from 96,200 px up) (speed); 11: one LK level fewer on frames under 240 px wide (speed)
+    version = "13"  # 4: issue 11, FAST from 30, the upper-motion test, 10 frames before a signal; 5: the symmetry test on level views (KTH boxing rejected); 6: the upper-motion test from 30 degrees down only; 7: at most 13 corners per 1000 px (250 on 160x120; frames from 38,500 px of frame up unchanged); 8: LK window 9 on 2 levels, RANSAC homography at 2 px (speed); 9: D only where it is read, its threshold from every 4th pixel (speed); 10: our own RANSAC with a least-squares refit, 5.2 corners per 1000 px (100 on 160x120; unchanged from 96,200 px up) (speed); 11: one LK level fewer on frames under 240 px wide (speed)
     uses_platform = True
     description = ("the paper's pipeline with this project's own additions (adaptive FAST threshold, "
                    "a corner budget by frame size, only moving features clustered, blurred motion image, failure checks; eps in metres "
@@ -178,8 +178,8 @@ class ReferenceCppWavebenchNoSymmetry(ReferenceCppWavebench):
 class ReferenceCppWavebenchNoCornerBudget(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_no_corner_budget"
     settings = ("max_features_per_kpx=0",)
-    description = ("wavebench, ablation: 500 corners on every frame, not at most 10.4 per 1000 px "
-                   "(differs on frames under 48,100 px, e.g. KTH's 160x120)")
+    description = ("wavebench, ablation: 500 corners on every frame, not at most 5.2 per 1000 px "
+                   "(differs on frames under 96,200 px, e.g. KTH's 160x120)")
 
 
 class ReferenceCppWavebenchV7Tracking(ReferenceCppWavebench):
@@ -198,15 +198,15 @@ class ReferenceCppWavebenchV9Speed(ReferenceCppWavebench):
 
 class ReferenceCppWavebenchV10Speed(ReferenceCppWavebench):
     name = "reference_cpp_wavebench_v10_speed"
-    settings = ("lk_min_top_width=0", "max_features_per_kpx=5.2")
-    description = "wavebench, ablation of v11's speed setting: 3 LK levels on 160x120 too, 100 corners there, as v10"
+    settings = ("lk_min_top_width=0",)
+    description = "wavebench, ablation of v11's speed setting: 3 LK levels on 160x120 too, as v10"
 
 
-class ReferenceCppWavebenchV11Budget(ReferenceCppWavebench):
-    name = "reference_cpp_wavebench_v11_budget"
-    settings = ("max_features_per_kpx=5.2",)
-    description = ("wavebench, ablation of v12's corner budget: 5.2 corners per 1000 px (100 on 160x120, "
-                   "the library's kth.ini count), as v11")
+class ReferenceCppWavebenchV12Budget(ReferenceCppWavebench):
+    name = "reference_cpp_wavebench_v12_budget"
+    settings = ("max_features_per_kpx=10.4",)
+    description = ("wavebench, ablation: 10.4 corners per 1000 px (200 on 160x120; v13 and v11: 5.2, 100), "
+                   "as v12")
 
 
 class ReferenceCppWavebenchFastSmall(ReferenceCppWavebench):
